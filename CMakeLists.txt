@@ -11,6 +11,12 @@ option(MOCAP_WERROR "Treat warnings in the project's own code as errors" ON)
 option(MOCAP_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(MOCAP_BUILD_BENCHMARKS "Build the Google Benchmark suites" ON)
 
+# Rebuilds of several checkouts share one compiler cache when ccache is installed (optional).
+find_program(MOCAP_CCACHE ccache)
+if(MOCAP_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${MOCAP_CCACHE})
+endif()
+
 # Warnings apply to our targets only (through this interface library), never to third-party headers,
 # which are included as SYSTEM by their imported targets.
 add_library(mocap_warnings INTERFACE)

@@ -7,11 +7,11 @@
 #include "mocap/core/bvh.h"
 #include "mocap/core/flip_decoder.h"
 #include "mocap/core/skeleton_map.h"
-#include "mocap/eval/scene.h"
+#include "mocap/core/scene.h"
 
 namespace {
 
-const mocap::eval::Scene& scene(mocap::BodyKind body) {
+const mocap::Scene& scene(mocap::BodyKind body) {
   static const auto load = [](mocap::BodyKind b) {
     std::ifstream in(MOCAP_BENCH_CLIP);
     std::stringstream text;
@@ -20,14 +20,14 @@ const mocap::eval::Scene& scene(mocap::BodyKind body) {
     if (!clip) std::abort();
     auto map = mocap::map_skeleton(*clip, mocap::BodyKind::full);
     if (!map) std::abort();
-    mocap::eval::SceneOptions options;
+    mocap::SceneOptions options;
     options.body = b;
-    auto s = mocap::eval::make_scene(mocap::model_positions(*clip, *map), clip->frame_time, options);
+    auto s = mocap::make_scene(mocap::model_positions(*clip, *map), clip->frame_time, options);
     if (!s) std::abort();
     return std::move(s).value();
   };
-  static const mocap::eval::Scene upper = load(mocap::BodyKind::upper);
-  static const mocap::eval::Scene full = load(mocap::BodyKind::full);
+  static const mocap::Scene upper = load(mocap::BodyKind::upper);
+  static const mocap::Scene full = load(mocap::BodyKind::full);
   return body == mocap::BodyKind::upper ? upper : full;
 }
 

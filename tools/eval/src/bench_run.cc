@@ -8,7 +8,7 @@
 #include "mocap/core/bvh.h"
 #include "mocap/core/skeleton_map.h"
 #include "mocap/eval/alloc_counter.h"
-#include "mocap/eval/scene.h"
+#include "mocap/core/scene.h"
 
 namespace mocap::eval {
 namespace {

@@ -12,7 +12,7 @@
 
 #include "mocap/core/flip_decoder.h"
 #include "mocap/core/result.h"
-#include "mocap/eval/scene.h"
+#include "mocap/core/scene.h"
 
 namespace mocap::eval {
 

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mocap/core/flip_decoder.h"
-#include "mocap/eval/scene.h"
+#include "mocap/core/scene.h"
 
 namespace mocap::eval {
 

@@ -1,4 +1,4 @@
-// Scene synthesis for evaluation: turns motion capture (model joints in clip units, Y up) into
+// Scene synthesis (the evaluation protocol, also what the simulated camera films): turns motion capture (model joints in clip units, Y up) into
 // what the box would see, an orthographic camera's image joints with noise, plus the true 3D
 // joints in the same camera frame.
 #pragma once
@@ -9,7 +9,7 @@
 #include "mocap/core/body_model.h"
 #include "mocap/core/result.h"
 
-namespace mocap::eval {
+namespace mocap {
 
 // The evaluation protocol's fixed numbers.
 inline constexpr double kSubjectHeightM = 1.70;    // the person we pretend to film
@@ -69,4 +69,4 @@ struct Scene {
 Result<Scene> make_scene(const std::vector<Joints3>& model_positions_clip_units, double frame_time,
                          const SceneOptions& options);
 
-}  // namespace mocap::eval
+}  // namespace mocap

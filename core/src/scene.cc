@@ -1,5 +1,5 @@
 // Scene synthesis: scale, camera, placement, resampling and noise of the evaluation protocol.
-#include "mocap/eval/scene.h"
+#include "mocap/core/scene.h"
 
 #include <algorithm>
 #include <array>
@@ -13,7 +13,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // cross
 
-namespace mocap::eval {
+namespace mocap {
 namespace {
 
 using Joints3d = std::array<Eigen::Vector3d, kJointCount>;
@@ -191,4 +191,4 @@ Result<Scene> make_scene(const std::vector<Joints3>& model_positions_clip_units,
   return scene;
 }
 
-}  // namespace mocap::eval
+}  // namespace mocap

@@ -1,5 +1,5 @@
 // Tests of scene synthesis: scale, facing, yaw, placement, resampling and noise.
-#include "mocap/eval/scene.h"
+#include "mocap/core/scene.h"
 
 #include <cmath>
 #include <limits>
@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-namespace mocap::eval {
+namespace mocap {
 namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
@@ -365,4 +365,4 @@ TEST(Scene, NoiseIsDeterministicPerSeedAndLeavesTheTruthAlone) {
 }
 
 }  // namespace
-}  // namespace mocap::eval
+}  // namespace mocap

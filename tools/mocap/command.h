@@ -1,0 +1,18 @@
+// One `mocap` subcommand: its options live on `app`; `run` is called when it was chosen.
+#pragma once
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace mocap::cli {
+
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+Command add_eval_command(CLI::App& app);
+Command add_bench_command(CLI::App& app);
+
+}  // namespace mocap::cli
