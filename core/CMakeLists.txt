@@ -1,5 +1,5 @@
 # core: pure algorithms. Fixed memory in the frame loop; Eigen and OpenCV only; no OS calls.
-file(GLOB MOCAP_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
+file(GLOB_RECURSE MOCAP_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
 add_library(mocap_core STATIC ${MOCAP_CORE_SOURCES})
 target_include_directories(mocap_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mocap_core PUBLIC Eigen3::Eigen PRIVATE mocap_warnings)
