@@ -23,6 +23,8 @@
 #include "mocap/core/candidates.h"
 #include "mocap/core/check.h"
 #include "mocap/core/costs.h"
+#include "mocap/core/depth_model.h"
+#include "mocap/core/evidence_cost.h"
 #include "mocap/core/link_lengths.h"
 
 namespace mocap {
@@ -34,6 +36,8 @@ constexpr int kMaxPoses = 1 << kMaxLinks;
 constexpr int kMaxUnary = 8;
 // Nodes further than this above the best are left out of the confidence (their odds are < 1e-9).
 constexpr float kConfidenceMargin = 20.0f;
+// Batch decoding smooths depth over at most this many frames ahead (the rest adds nothing).
+constexpr int kBatchDepthWindow = 32;
 
 struct Node {
   float cost;
@@ -66,11 +70,23 @@ struct Layer {
 
 }  // namespace
 
+// The confidence table (DecoderConfig::confidence_by_margin) at a margin: linear between knots,
+// the last value beyond the last knot (and for an infinite margin).
+static float confidence_at(const std::array<float, 8>& table, float margin) {
+  const auto& k = kConfidenceMarginKnots;
+  if (!(margin < k.back())) return table.back();
+  if (margin <= k.front()) return table.front();
+  std::size_t i = 1;
+  while (margin > k[i]) ++i;
+  const float t = (margin - k[i - 1]) / (k[i] - k[i - 1]);
+  return table[i - 1] + t * (table[i] - table[i - 1]);
+}
+
 struct FlipDecoder::Impl {
   explicit Impl(const DecoderConfig& c);
 
-  void push_frame(const Joints2& px);
-  void build_layer(Layer& L, const Joints2& px);
+  void push_frame(const Joints2& px, const ImageEvidence* evidence);
+  void build_layer(Layer& L, const Joints2& px, const ImageEvidence* evidence);
   void choose_transition(const Layer& prev, Layer& cur);
   void score_fast(Layer& cur);
   void score_exhaustive(Layer& cur);
@@ -126,6 +142,11 @@ struct FlipDecoder::Impl {
   std::vector<std::uint32_t> sub_offset;  // per subset and branch: offset in a table row
   std::vector<std::int32_t> trace;  // confidence: current ancestor of each candidate
   std::vector<float> trace_cost;
+  // Continuous depth: the smoother and its window of observations along the best path.
+  DepthSmoother depth;
+  std::vector<LinkDepthObservation> depth_obs;
+  std::vector<FlipMask> path_masks;  // best path's mask per frame, frame .. newest
+  std::array<LinkDepth, kMaxLinks> depth_out{};
 };
 
 FlipDecoder::Impl::Impl(const DecoderConfig& c)
@@ -134,7 +155,9 @@ FlipDecoder::Impl::Impl(const DecoderConfig& c)
       links(link_count(c.body)),
       cost(make_cost(c.cost, CostParams{1.0f / c.fps, c.noise_px, 0.6f, 6.0f})),
       generator(CandidateOptions{c.body, c.joint_limits, c.collisions}),
-      lengths(c.body, c.noise_px) {
+      lengths(c.body, c.noise_px),
+      depth(link_count(c.body), c.batch ? kBatchDepthWindow : std::max(c.lag + 1, 1),
+            DepthModelParams{c.noise_px, 1.0f / c.fps, 45.0f, 3}) {
   MOCAP_CHECK(c.lag >= 0, "lag must be >= 0");
   MOCAP_CHECK(c.fps > 0, "fps must be > 0");
   MOCAP_CHECK(c.max_flips_per_transition >= 0 && c.max_flips_per_transition <= kMaxVariable,
@@ -171,9 +194,11 @@ FlipDecoder::Impl::Impl(const DecoderConfig& c)
   sub_offset.resize(std::size_t{kBranchCount} << kMaxVariable);
   trace.reserve(static_cast<std::size_t>(node_cap));
   trace_cost.reserve(static_cast<std::size_t>(node_cap));
+  depth_obs.resize(static_cast<std::size_t>(depth.window() * links));
+  path_masks.resize(static_cast<std::size_t>(depth.window()));
 }
 
-void FlipDecoder::Impl::build_layer(Layer& L, const Joints2& px) {
+void FlipDecoder::Impl::build_layer(Layer& L, const Joints2& px, const ImageEvidence* evidence) {
   if (!lengths.known()) lengths.observe(px);
   L.frame = pushed;
   L.g = make_geometry(px, lengths.lengths(), config.geometry);
@@ -197,11 +222,13 @@ void FlipDecoder::Impl::build_layer(Layer& L, const Joints2& px) {
   L.masks.assign(candidates.begin(), candidates.begin() + n);
   L.poses = n;
   L.unary.assign(static_cast<std::size_t>(n), 0.0f);
-  if (unary_count > 0) {
+  const bool cues = evidence != nullptr && evidence->cue_count > 0;
+  if (unary_count > 0 || cues) {
     for (int p = 0; p < n; ++p) {
       const Joints3 pose = pose_from_mask(L.g, L.masks[p], config.body);
       float u = 0;
       for (int i = 0; i < unary_count; ++i) u += unary[i]->cost(pose, L.g);
+      if (cues) u += occlusion_cost(pose, *evidence, config.body, config.evidence_softness_px);
       L.unary[p] = u;
     }
   }
@@ -521,10 +548,10 @@ void FlipDecoder::Impl::score_exhaustive(Layer& cur) {
   }
 }
 
-void FlipDecoder::Impl::push_frame(const Joints2& px) {
+void FlipDecoder::Impl::push_frame(const Joints2& px, const ImageEvidence* evidence) {
   if (config.batch && pushed >= ring_size()) ring.emplace_back();
   Layer& cur = layer(pushed);
-  build_layer(cur, px);
+  build_layer(cur, px, evidence);
   cur.nodes.clear();
   if (pushed == 0) {
     cur.in = Transition{};
@@ -565,8 +592,15 @@ void FlipDecoder::Impl::finalize(std::int64_t newest, std::int64_t frame, PoseEs
       trace_cost.push_back(c);
     }
   }
-  for (std::int64_t k = newest; k > frame; --k) {
+  // The best path's masks over the depth window (frame .. frame + window - 1).
+  const int window = static_cast<int>(std::min<std::int64_t>(newest - frame + 1, depth.window()));
+  for (std::int64_t k = newest; k >= frame; --k) {
     const Layer& L = layer(k);
+    const std::int64_t f = k - frame;
+    if (f < window)
+      path_masks[static_cast<std::size_t>(f)] =
+          trace[0] >= 0 ? L.masks[static_cast<std::size_t>(trace[0] / L.block)] : FlipMask{0};
+    if (k == frame) break;
     for (std::int32_t& t : trace)
       if (t >= 0) t = L.nodes[static_cast<std::size_t>(t)].back;
   }
@@ -580,17 +614,56 @@ void FlipDecoder::Impl::finalize(std::int64_t newest, std::int64_t frame, PoseEs
   // (continuity), which is also what the next two-state frame starts from.
   const std::uint16_t two = F.g.two_state_mask;
   out.mask = static_cast<FlipMask>((mask_of(trace[0]) & two) | (carried_signs & ~two));
-  carried_signs = out.mask;
   out.variable = F.in.bits[(1 << F.in.count) - 1];
-  out.joints = pose_from_signs(F.g, out.mask, config.body);
   out.sign_confidence.fill(0.5f);
+  out.dz_sigma.fill(0.0f);
+  out.sign_z.fill(0.0f);
+  out.dz.fill(0.0f);
+  if (config.continuous_depth) {
+    // Every link's depth from the smoother, given the best path's signs where it chose them.
+    const LinkLengths& len = lengths.lengths();
+    for (int f = 0; f < window; ++f) {
+      const Layer& L = layer(frame + f);
+      const FlipMask m = path_masks[static_cast<std::size_t>(f)];
+      for (int l = 0; l < links; ++l) {
+        LinkDepthObservation& o = depth_obs[static_cast<std::size_t>(f * links + l)];
+        o.seen_px = L.g.d2[l].norm();
+        o.length_px = len.px[l];
+        o.sign = !(L.g.two_state_mask >> l & 1U) ? std::int8_t{0}
+                 : (m >> l & 1U)                  ? std::int8_t{1}
+                                                  : std::int8_t{-1};
+      }
+    }
+    depth.finalize(depth_obs, window, depth_out);
+    FlipMask signs = 0;
+    for (int l = 0; l < links; ++l) {
+      out.dz[l] = depth_out[l].dz;
+      out.dz_sigma[l] = depth_out[l].sigma;
+      if (depth_out[l].dz > 0) signs = static_cast<FlipMask>(signs | 1U << l);
+      if (!(two >> l & 1U)) {
+        // In the plane: the smoother's own probability that the sign is right.
+        const float z = std::abs(depth_out[l].dz) / std::max(depth_out[l].sigma, 1e-3f);
+        out.sign_z[l] = z;
+        out.sign_confidence[l] = confidence_at(config.confidence_in_plane, z);
+      }
+    }
+    out.mask = static_cast<FlipMask>((out.mask & two) | (signs & ~two));
+    out.joints = pose_from_depths(F.g, out.dz, config.body);
+  } else {
+    out.joints = pose_from_signs(F.g, out.mask, config.body);
+    for (int l = 0; l < links; ++l)
+      out.dz[l] = (out.mask >> l & 1U) ? F.g.dz_seen[l] : -F.g.dz_seen[l];
+  }
+  carried_signs = out.mask;
+  out.sign_margin.fill(-1.0f);
   for (int l = 0; l < links; ++l) {
     if (!(F.g.two_state_mask >> l & 1U) || trace[0] < 0) continue;
     const unsigned chosen = out.mask >> l & 1U;
     float alt = kInf;
     for (std::size_t i = 1; i < trace.size(); ++i)
       if ((mask_of(trace[i]) >> l & 1U) != chosen) alt = std::min(alt, trace_cost[i]);
-    out.sign_confidence[l] = alt < kInf ? 1.0f / (1.0f + std::exp(-(alt - best))) : 1.0f;
+    out.sign_margin[l] = alt - best;
+    out.sign_confidence[l] = confidence_at(config.confidence_by_margin, alt - best);
   }
 }
 
@@ -618,8 +691,10 @@ void FlipDecoder::add_unary_cost(const UnaryCost* cost) {
   impl_->unary[impl_->unary_count++] = cost;
 }
 
-bool FlipDecoder::push(const Joints2& px, PoseEstimate& out) {
-  impl_->push_frame(px);
+bool FlipDecoder::push(const Joints2& px, PoseEstimate& out) { return push(px, nullptr, out); }
+
+bool FlipDecoder::push(const Joints2& px, const ImageEvidence* evidence, PoseEstimate& out) {
+  impl_->push_frame(px, evidence);
   if (impl_->config.batch) return false;
   const std::int64_t newest = impl_->pushed - 1;
   if (newest - impl_->finalized < impl_->config.lag) return false;

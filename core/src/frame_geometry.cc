@@ -61,6 +61,11 @@ Joints3 pose_from_signs(const FrameGeometry& g, FlipMask signs, BodyKind body) {
   return chain(g, signs, body, g.dz_seen);
 }
 
+Joints3 pose_from_depths(const FrameGeometry& g, const std::array<float, kMaxLinks>& dz,
+                         BodyKind body) {
+  return chain(g, static_cast<FlipMask>((1U << kMaxLinks) - 1), body, dz);
+}
+
 FlipMask mask_from_pose(const Joints3& pose, BodyKind body) {
   FlipMask mask = 0;
   const int links = link_count(body);

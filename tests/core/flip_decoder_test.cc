@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -149,8 +150,10 @@ TEST(FlipDecoder, ConfidenceIsCertainWhereNoFlipIsPossibleAndAProbabilityElsewhe
   const auto truth = test::forearm_swing(31, 30, 4);  // crosses the plane at frame 15
   const auto out = run(noiseless(CostKind::velocity, 5), truth);
   ASSERT_EQ(out.size(), truth.size());
-  // At 30-40 degrees the forearm is far out of the plane and cannot reach it in the window.
-  EXPECT_EQ(out[0].sign_confidence[link::left_forearm], 1.0f);
+  // At 30-40 degrees the forearm is far out of the plane and cannot reach it in the window: no
+  // path has the other sign, and the confidence is the table's value for the largest margins.
+  EXPECT_EQ(out[0].sign_margin[link::left_forearm], std::numeric_limits<float>::infinity());
+  EXPECT_EQ(out[0].sign_confidence[link::left_forearm], kConfidenceByMargin.back());
   bool uncertain = false;
   for (const PoseEstimate& e : out)
     for (float c : e.sign_confidence) {
@@ -159,6 +162,57 @@ TEST(FlipDecoder, ConfidenceIsCertainWhereNoFlipIsPossibleAndAProbabilityElsewhe
       uncertain = uncertain || c < 1.0f;
     }
   EXPECT_TRUE(uncertain);  // near the crossing the other sign had a finite cost
+}
+
+TEST(FlipDecoder, ConfidenceTablesAreProbabilitiesThatGrowWithTheEvidence) {
+  for (const auto& table : {kConfidenceByMargin, kConfidenceInPlane}) {
+    for (std::size_t i = 0; i < table.size(); ++i) {
+      EXPECT_GE(table[i], 0.5f);
+      EXPECT_LE(table[i], 1.0f);
+      if (i > 0) {
+        EXPECT_GE(table[i], table[i - 1]);
+      }
+    }
+  }
+  // The decoder reads the table it is given: a table of ones makes every decided sign certain.
+  const auto truth = test::forearm_swing(31, 30, 4);
+  DecoderConfig config = noiseless(CostKind::velocity, 5);
+  config.confidence_by_margin.fill(1.0f);
+  for (const PoseEstimate& e : run(config, truth))
+    for (int l = 0; l < link_count(BodyKind::upper); ++l)
+      if (e.sign_margin[l] >= 0) {
+        EXPECT_EQ(e.sign_confidence[l], 1.0f);
+      }
+}
+
+TEST(FlipDecoder, FastAndExhaustiveFindTheSamePathWithEvidenceAndClampedDepth) {
+  const auto truth = test::forearm_swing(25, 20, 7);
+  std::vector<ImageEvidence> cues(truth.size());
+  for (std::size_t k = 0; k < truth.size(); k += 3) {
+    const Joints3& p = truth[k];
+    cues[k].add({static_cast<std::int8_t>(link::torso), static_cast<std::int8_t>(link::left_forearm),
+                 Eigen::Vector2f(p[index(Joint::left_wrist)].x(), -p[index(Joint::left_wrist)].y()),
+                 0.8f});
+  }
+  for (BodyKind body : {BodyKind::upper, BodyKind::full}) {
+    for (bool continuous : {true, false}) {
+      DecoderConfig fast = noiseless(CostKind::velocity, 4);
+      fast.body = body;
+      fast.continuous_depth = continuous;
+      DecoderConfig exhaustive = fast;
+      exhaustive.decoder = DecoderKind::exhaustive;
+      std::vector<FlipMask> a, b;
+      for (auto* c : {&fast, &exhaustive}) {
+        FlipDecoder decoder(*c);
+        PoseEstimate e;
+        auto& path = c == &fast ? a : b;
+        for (std::size_t k = 0; k < truth.size(); ++k)
+          if (decoder.push(test::project(truth[k]), &cues[k], e)) path.push_back(e.mask);
+        while (decoder.flush(e)) path.push_back(e.mask);
+      }
+      EXPECT_EQ(a, b) << body_name(body) << (continuous ? " continuous" : " clamp");
+    }
+  }
 }
 
 }  // namespace

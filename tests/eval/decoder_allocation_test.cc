@@ -28,6 +28,31 @@ TEST(DecoderAllocation, PushAndFlushAllocateNothingAfterConstruction) {
   }
 }
 
+TEST(DecoderAllocation, EvidenceAndContinuousDepthAllocateNothing) {
+  const auto truth = test::forearm_swing(60, 20, 3);
+  ImageEvidence cues;
+  cues.add({static_cast<std::int8_t>(link::torso), static_cast<std::int8_t>(link::left_forearm),
+            Eigen::Vector2f(385, 270), 0.9f});
+  cues.add({static_cast<std::int8_t>(link::left_forearm), static_cast<std::int8_t>(link::head),
+            Eigen::Vector2f(330, 80), 0.7f});
+  for (BodyKind body : {BodyKind::upper, BodyKind::full}) {
+    for (bool batch_window : {false, true}) {
+      DecoderConfig config;
+      config.body = body;
+      config.lag = batch_window ? 40 : 10;
+      ASSERT_TRUE(config.continuous_depth);
+      FlipDecoder decoder(config);
+      PoseEstimate e;
+      const std::int64_t before = eval::allocation_count();
+      int finalized = 0;
+      for (const Joints3& pose : truth) finalized += decoder.push(test::project(pose), &cues, e);
+      while (decoder.flush(e)) ++finalized;
+      EXPECT_EQ(eval::allocation_count() - before, 0) << body_name(body);
+      EXPECT_EQ(finalized, 60);
+    }
+  }
+}
+
 TEST(DecoderAllocation, SmallLayersStayWithinTheirCapacity) {
   // Layers too small for the candidates: the decoder caps, it does not grow.
   const auto truth = test::forearm_swing(40, 20, 3);

@@ -40,6 +40,10 @@ Command add_bench_command(CLI::App& app) {
   bench->add_option("--exhaustive-frames", a->bo.exhaustive_frames,
                     "frames on which the exhaustive decoder is timed")
       ->check(CLI::Range(1, 1000000));
+  bench->add_flag("--no-evidence", [a](std::int64_t) { a->bo.evidence = false; },
+                  "push no simulated occlusion cues");
+  bench->add_flag("--clamp", [a](std::int64_t) { a->bo.continuous_depth = false; },
+                  "the paper's clamped depth instead of the depth smoother");
   bench->add_flag("--json", a->json, "print JSON");
   return {bench, [a] { return run_bench_command(*a); }};
 }

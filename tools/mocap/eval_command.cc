@@ -10,7 +10,8 @@ namespace mocap::cli {
 
 namespace {
 struct EvalArgs {
-  std::string bvh, map_path, body = "upper", init = "none", cost = "velocity", decoder = "fast";
+  std::string bvh, map_path, body = "upper", init = "none", cost = "velocity", decoder = "fast",
+      depth = "continuous", evidence = "none";
   eval::EvalOptions eo;
   bool json = false;
 };
@@ -25,6 +26,8 @@ int run_eval_command(EvalArgs& a) {
   a.eo.decoder.cost = *cost_from_name(a.cost);
   a.eo.decoder.decoder = *decoder_from_name(a.decoder);
   a.eo.decoder.noise_px = static_cast<float>(a.eo.scene.noise_px);
+  a.eo.decoder.continuous_depth = a.depth == "continuous";
+  a.eo.evidence = a.evidence == "occlusion" ? eval::EvidenceMode::occlusion : eval::EvidenceMode::none;
   auto result = eval::run_eval(text, a.eo);
   if (!result) return fail(a.bvh + ": " + result.error());
   print(*result, a.json);
@@ -64,6 +67,22 @@ Command add_eval_command(CLI::App& app) {
   eval->add_option("--plane", eo.decoder.geometry.plane_fraction,
                    "depth offsets below this share of the link length count as in the plane")
       ->check(CLI::Range(0.0, 1.0));
+  eval->add_option("--depth", a->depth,
+                   "continuous (smoothed signed depth per link) | clamp (the paper's)")
+      ->check(CLI::IsMember({"continuous", "clamp"}));
+  eval->add_option("--evidence", a->evidence,
+                   "none | occlusion (cues simulated from the true pose: an idealised tracker)")
+      ->check(CLI::IsMember({"none", "occlusion"}));
+  eval->add_option("--evidence-error", eo.evidence_sim.error_rate,
+                   "share of simulated cues whose order is reversed")
+      ->check(CLI::Range(0.0, 0.49));
+  eval->add_option("--evidence-confidence", eo.evidence_sim.confidence,
+                   "confidence the simulated cues report (default: 1 - error, at most 0.99)")
+      ->check(CLI::Range(0.5, 1.0));
+  eval->add_flag("--no-limits", [a](std::int64_t) { a->eo.decoder.joint_limits = false; },
+                 "no joint-limit constraints");
+  eval->add_flag("--no-collisions", [a](std::int64_t) { a->eo.decoder.collisions = false; },
+                 "no collision constraints");
   eval->add_flag("--no-baselines", [a](std::int64_t) { a->eo.baselines = false; },
                  "skip the baselines");
   eval->add_flag("--json", a->json, "print the full result as JSON");

@@ -8,6 +8,7 @@
 #include "mocap/core/bvh.h"
 #include "mocap/core/skeleton_map.h"
 #include "mocap/eval/alloc_counter.h"
+#include "mocap/eval/evidence_sim.h"
 #include "mocap/core/scene.h"
 
 namespace mocap::eval {
@@ -22,7 +23,8 @@ struct Timed {
 
 // Decodes `frames` frames with the first pose known; the best time of `repeats` runs. Allocations are counted after a
 // warm-up of lag + 2 frames (the decoder allocates only in its constructor).
-Timed run(const Scene& scene, DecoderConfig config, std::size_t frames, int repeats) {
+Timed run(const Scene& scene, DecoderConfig config, std::size_t frames, int repeats,
+          const std::vector<ImageEvidence>& evidence) {
   Timed best;
   best.us_per_frame = 1e300;
   frames = std::min(frames, scene.observed.size());
@@ -38,7 +40,8 @@ Timed run(const Scene& scene, DecoderConfig config, std::size_t frames, int repe
     const auto start = std::chrono::steady_clock::now();
     for (std::size_t i = 0; i < frames; ++i) {
       const std::int64_t before = allocation_count();
-      if (decoder.push(scene.observed[i], e)) t.masks.push_back(e.mask);
+      if (decoder.push(scene.observed[i], evidence.empty() ? nullptr : &evidence[i], e))
+        t.masks.push_back(e.mask);
       if (i >= warm) allocations += allocation_count() - before;
     }
     while (decoder.flush(e)) t.masks.push_back(e.mask);
@@ -65,6 +68,8 @@ Result<nlohmann::json> run_bench(std::string_view bvh_text, const BenchOptions& 
   j["cost"] = std::string(cost_name(options.cost));
   j["lag"] = options.lag;
   j["noise_px"] = options.noise_px;
+  j["depth"] = options.continuous_depth ? "continuous" : "clamp";
+  j["evidence"] = options.evidence ? "occlusion (simulated)" : "none";
   double allocations = 0;
   for (BodyKind body : {BodyKind::upper, BodyKind::full}) {
     SceneOptions so;
@@ -77,8 +82,19 @@ Result<nlohmann::json> run_bench(std::string_view bvh_text, const BenchOptions& 
     config.cost = options.cost;
     config.lag = options.lag;
     config.noise_px = static_cast<float>(options.noise_px);
+    config.continuous_depth = options.continuous_depth;
     const std::string name(body_name(body));
-    const Timed fast = run(*scene, config, scene->observed.size(), options.repeats);
+    // Occlusion cues as the tracker will give them (simulated from the truth), made before the
+    // timing.
+    std::vector<ImageEvidence> evidence;
+    if (options.evidence) {
+      OcclusionSimulator sim(body, EvidenceSimOptions{});
+      for (std::size_t i = 0; i < scene->observed.size(); ++i)
+        evidence.push_back(sim.frame(scene->truth[i], scene->observed[i]));
+      j["evidence_cues_per_frame_" + name] =
+          static_cast<double>(sim.cues()) / static_cast<double>(std::max<std::int64_t>(sim.frames(), 1));
+    }
+    const Timed fast = run(*scene, config, scene->observed.size(), options.repeats, evidence);
     j["frames_" + name] = scene->observed.size();
     j["decode_us_per_frame_" + name] = fast.us_per_frame;
     j["frames_per_second_" + name] = 1e6 / fast.us_per_frame;
@@ -86,9 +102,9 @@ Result<nlohmann::json> run_bench(std::string_view bvh_text, const BenchOptions& 
     allocations = std::max(allocations, fast.allocations_per_frame);
     // Fast and exhaustive on the same first frames.
     const auto n = static_cast<std::size_t>(options.exhaustive_frames);
-    const Timed fast_head = run(*scene, config, n, options.repeats);
+    const Timed fast_head = run(*scene, config, n, options.repeats, evidence);
     config.decoder = DecoderKind::exhaustive;
-    const Timed exhaustive = run(*scene, config, n, 1);
+    const Timed exhaustive = run(*scene, config, n, 1, evidence);
     j["exhaustive_frames_" + name] = std::min(n, scene->observed.size());
     j["fast_us_per_frame_on_exhaustive_frames_" + name] = fast_head.us_per_frame;
     j["exhaustive_us_per_frame_" + name] = exhaustive.us_per_frame;

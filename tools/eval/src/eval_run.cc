@@ -8,6 +8,7 @@
 
 #include "mocap/core/bvh.h"
 #include "mocap/core/candidates.h"
+#include "mocap/core/depth_model.h"
 #include "mocap/core/skeleton_map.h"
 #include "mocap/eval/metrics.h"
 #include "mocap/eval/truth_report.h"
@@ -16,7 +17,9 @@ namespace mocap::eval {
 namespace {
 
 // Estimates for every frame of a scene from a decoder run with the given config.
+// `evidence`: per frame, or empty for none.
 std::vector<PoseEstimate> decode(const Scene& scene, const DecoderConfig& config, bool init,
+                                 const std::vector<ImageEvidence>& evidence,
                                  double& us_per_frame, DecoderStats& stats,
                                  LinkLengths* lengths = nullptr) {
   std::vector<PoseEstimate> out(scene.observed.size());
@@ -25,8 +28,9 @@ std::vector<PoseEstimate> decode(const Scene& scene, const DecoderConfig& config
   PoseEstimate estimate;
   std::size_t n = 0;
   const auto start = std::chrono::steady_clock::now();
-  for (const Joints2& px : scene.observed)
-    if (decoder.push(px, estimate)) out[n++] = estimate;
+  for (std::size_t i = 0; i < scene.observed.size(); ++i)
+    if (decoder.push(scene.observed[i], evidence.empty() ? nullptr : &evidence[i], estimate))
+      out[n++] = estimate;
   while (decoder.flush(estimate)) out[n++] = estimate;
   const auto stop = std::chrono::steady_clock::now();
   us_per_frame = std::chrono::duration<double, std::micro>(stop - start).count() /
@@ -44,6 +48,135 @@ nlohmann::json score_masks(const Scene& scene, const std::vector<PoseEstimate>& 
   for (std::size_t i = 0; i < reference.size(); ++i)
     m.add(scene.truth[i], pose_from_signs(reference[i].geometry, mask_of(i), body));
   return to_json(m.summary(), body);
+}
+
+// Poses from the depth smoother given per-frame signs (where the decoder's geometry had two
+// states): what continuous depth makes of a sign sequence, e.g. the true one.
+template <typename SignOf>
+nlohmann::json score_smoothed(const Scene& scene, const std::vector<PoseEstimate>& reference,
+                              const LinkLengths& lengths, const DecoderConfig& config,
+                              SignOf sign_of) {
+  const BodyKind body = config.body;
+  const int links = link_count(body);
+  const int window = std::max(config.lag + 1, 1);
+  DepthSmoother smoother(links, window,
+                         DepthModelParams{config.noise_px, 1.0f / config.fps, 45.0f, 3});
+  std::vector<LinkDepthObservation> obs(static_cast<std::size_t>(window * links));
+  std::array<LinkDepth, kMaxLinks> out{};
+  MetricsAccumulator m(body, scene.mm_per_px);
+  for (std::size_t t = 0; t < reference.size(); ++t) {
+    const int frames = static_cast<int>(std::min<std::size_t>(window, reference.size() - t));
+    for (int f = 0; f < frames; ++f) {
+      const FrameGeometry& g = reference[t + static_cast<std::size_t>(f)].geometry;
+      for (int l = 0; l < links; ++l) {
+        LinkDepthObservation& o = obs[static_cast<std::size_t>(f * links + l)];
+        o.seen_px = g.d2[l].norm();
+        o.length_px = lengths.px[l];
+        o.sign = (g.two_state_mask >> l & 1U)
+                     ? static_cast<std::int8_t>(sign_of(t + static_cast<std::size_t>(f), l))
+                     : std::int8_t{0};
+      }
+    }
+    smoother.finalize(obs, frames, out);
+    std::array<float, kMaxLinks> dz{};
+    for (int l = 0; l < links; ++l) dz[l] = out[l].dz;
+    m.add(scene.truth[t], pose_from_depths(reference[t].geometry, dz, body));
+  }
+  return to_json(m.summary(), body);
+}
+
+// Calibration of the per-link sign confidence: over the link-frames that flip accuracy counts,
+// bins of predicted confidence against the observed share of right signs; for all of them, for
+// the signs the search decided and for those the depth smoother gave (links in the plane). And
+// the share of right decided signs per cost-margin bin (the knots of kConfidenceMarginKnots),
+// from which scripts/fit_confidence fits the decoder's confidence table.
+class Calibration {
+ public:
+  static constexpr int kBins = 5;  // [0.5, 0.6), ..., [0.9, 1.0]
+  void add(double confidence, bool right) {
+    const double c = std::clamp(confidence, 0.5, 1.0);
+    const int b = std::min(static_cast<int>((c - 0.5) * 2 * kBins), kBins - 1);
+    ++count_[b];
+    right_[b] += right;
+    predicted_[b] += c;
+    brier_ += (c - right) * (c - right);
+    ++total_;
+  }
+  nlohmann::json json() const {
+    nlohmann::json bins = nlohmann::json::array();
+    double ece = 0;
+    for (int b = 0; b < kBins; ++b) {
+      const double lo = 0.5 + 0.5 * b / kBins;
+      nlohmann::json bin = {{"lo", lo}, {"hi", lo + 0.5 / kBins}, {"count", count_[b]}};
+      if (count_[b] > 0) {
+        const double p = predicted_[b] / count_[b], o = static_cast<double>(right_[b]) / count_[b];
+        bin["mean_confidence"] = p;
+        bin["accuracy"] = o;
+        ece += std::abs(p - o) * count_[b];
+      }
+      bins.push_back(bin);
+    }
+    return {{"bins", bins},
+            {"link_frames", total_},
+            {"expected_calibration_error", total_ ? ece / total_ : 0.0},
+            {"brier", total_ ? brier_ / total_ : 0.0}};
+  }
+
+ private:
+  std::array<int, kBins> count_{}, right_{};
+  std::array<double, kBins> predicted_{};
+  double brier_ = 0;
+  int total_ = 0;
+};
+
+nlohmann::json calibration_json(const Scene& scene, const std::vector<PoseEstimate>& online,
+                                BodyKind body) {
+  Calibration all, decided, in_plane;
+  constexpr std::size_t kKnots = kConfidenceMarginKnots.size();
+  std::array<int, kKnots> margin_count{}, margin_right{}, z_count{}, z_right{};
+  const auto bin_of = [&](float x) {
+    std::size_t k = 0;
+    while (k + 1 < kKnots && !(x < kConfidenceMarginKnots[k + 1])) ++k;
+    return k;
+  };
+  for (std::size_t i = 0; i < online.size(); ++i) {
+    for (int l = 0; l < link_count(body); ++l) {
+      const Joints3& t = scene.truth[i];
+      const Eigen::Vector3f d = t[index(kLinks[l].child)] - t[index(kLinks[l].parent)];
+      if (d.z() == 0 || std::abs(d.z()) < kFlipMinDepthShare * d.norm()) continue;
+      const Joints3& e = online[i].joints;
+      const float dz = e[index(kLinks[l].child)].z() - e[index(kLinks[l].parent)].z();
+      const bool ok = dz != 0 && (dz > 0) == (d.z() > 0);
+      const double c = online[i].sign_confidence[l];
+      all.add(c, ok);
+      const float margin = online[i].sign_margin[l];
+      if (margin < 0) {
+        in_plane.add(c, ok);
+        const std::size_t k = bin_of(online[i].sign_z[l]);
+        ++z_count[k];
+        z_right[k] += ok;
+        continue;
+      }
+      decided.add(c, ok);
+      const std::size_t k = bin_of(margin);
+      ++margin_count[k];
+      margin_right[k] += ok;
+    }
+  }
+  nlohmann::json j = all.json();
+  j["decided"] = decided.json();
+  j["in_plane"] = in_plane.json();
+  nlohmann::json margins = nlohmann::json::array();
+  for (std::size_t k = 0; k < kKnots; ++k)
+    margins.push_back({{"from_nats", kConfidenceMarginKnots[k]},
+                       {"count", margin_count[k]},
+                       {"right", margin_right[k]}});
+  j["margin_bins"] = margins;
+  nlohmann::json zs = nlohmann::json::array();
+  for (std::size_t k = 0; k < kKnots; ++k)
+    zs.push_back({{"from", kConfidenceMarginKnots[k]}, {"count", z_count[k]}, {"right", z_right[k]}});
+  j["in_plane_z_bins"] = zs;
+  return j;
 }
 
 nlohmann::json stats_json(const DecoderStats& s) {
@@ -73,10 +206,27 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
   config.fps = static_cast<float>(scene->fps);
   const bool init = options.init == InitMode::truth;
 
+  std::vector<ImageEvidence> evidence;
+  nlohmann::json evidence_report;
+  if (options.evidence == EvidenceMode::occlusion) {
+    OcclusionSimulator sim(body, options.evidence_sim);
+    evidence.reserve(scene->observed.size());
+    for (std::size_t i = 0; i < scene->observed.size(); ++i)
+      evidence.push_back(sim.frame(scene->truth[i], scene->observed[i]));
+    const double frames = static_cast<double>(std::max<std::int64_t>(sim.frames(), 1));
+    evidence_report = {{"kind", "occlusion (simulated from the truth)"},
+                       {"cues_per_frame", static_cast<double>(sim.cues()) / frames},
+                       {"reversed_share", sim.cues() ? static_cast<double>(sim.reversed()) /
+                                                           static_cast<double>(sim.cues())
+                                                     : 0.0},
+                       {"error_rate", options.evidence_sim.error_rate}};
+  }
+
   double us = 0;
   DecoderStats stats;
   LinkLengths lengths;
-  const std::vector<PoseEstimate> online = decode(*scene, config, init, us, stats, &lengths);
+  const std::vector<PoseEstimate> online =
+      decode(*scene, config, init, evidence, us, stats, &lengths);
   MetricsAccumulator metrics(body, scene->mm_per_px);
   for (std::size_t i = 0; i < online.size(); ++i) metrics.add(scene->truth[i], online[i].joints);
 
@@ -92,6 +242,9 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
   j["init"] = init ? "truth" : "none";
   j["decode_us_per_frame"] = us;
   j["decoder_stats"] = stats_json(stats);
+  j["depth"] = config.continuous_depth ? "continuous" : "clamp";
+  if (!evidence_report.is_null()) j["evidence"] = evidence_report;
+  j["calibration"] = calibration_json(*scene, online, body);
   report_lengths(*scene, lengths, body, j);
   double confidence = 0;
   int confident = 0;
@@ -110,7 +263,7 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
     whole.batch = true;
     double batch_us = 0;
     DecoderStats batch_stats;
-    const auto batch = decode(*scene, whole, init, batch_us, batch_stats);
+    const auto batch = decode(*scene, whole, init, evidence, batch_us, batch_stats);
     b["batch"] = score_masks(*scene, online, body, [&](std::size_t i) { return batch[i].mask; });
   }
   {
@@ -143,9 +296,18 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
   b["true_signs"] = score_masks(*scene, online, body, [&](std::size_t i) {
     return mask_from_pose(scene->truth[i], body);
   });
+  // The same sign choices with continuous depth (depth_model.h) instead of the clamp.
+  const auto true_sign = [&](std::size_t i, int l) {
+    const Joints3& t = scene->truth[i];
+    return t[index(kLinks[l].child)].z() > t[index(kLinks[l].parent)].z() ? 1 : -1;
+  };
+  b["true_signs_continuous"] = score_smoothed(*scene, online, lengths, config, true_sign);
   if (init) {
     const FlipMask first = mask_from_pose(scene->truth.front(), body);
     b["keep_first"] = score_masks(*scene, online, body, [&](std::size_t) { return first; });
+    b["keep_first_continuous"] = score_smoothed(
+        *scene, online, lengths, config,
+        [&](std::size_t, int l) { return (first >> l & 1U) ? 1 : -1; });
   }
   return j;
 }

@@ -11,6 +11,7 @@
 
 #include "mocap/core/body_model.h"
 #include "mocap/core/frame_geometry.h"
+#include "mocap/core/image_evidence.h"
 
 namespace mocap {
 
@@ -29,6 +30,19 @@ enum class DecoderKind : std::uint8_t {
   exhaustive,  // every pair of candidates, each cost evaluated in full: the reference
 };
 std::optional<DecoderKind> decoder_from_name(std::string_view name);
+
+// Knots (nats) of the margin -> confidence table, and the table fitted for the default
+// configuration (scripts/fit_confidence on the 55 cmu_more/ clips, upper and full body, init
+// truth and none, 1 px; never on the held-out clips).
+inline constexpr std::array<float, 8> kConfidenceMarginKnots{0, 0.5f, 1, 2, 4, 8, 16, 32};
+// Measured: most decided signs sit at the largest margins (no path with the other sign in the
+// window) and are right only 67% of the time; smaller margins are near chance, and so are the
+// smoother's signs in the plane. The costs say little about which sign is right, and a
+// calibrated confidence says so.
+inline constexpr std::array<float, 8> kConfidenceByMargin{0.514f, 0.514f, 0.515f, 0.515f,
+                                                           0.515f, 0.515f, 0.523f, 0.673f};
+inline constexpr std::array<float, 8> kConfidenceInPlane{0.500f, 0.500f, 0.500f, 0.502f,
+                                                          0.528f, 0.528f, 0.528f, 0.528f};
 
 struct DecoderConfig {
   BodyKind body = BodyKind::upper;
@@ -54,6 +68,22 @@ struct DecoderConfig {
   int max_flips_per_transition = 4;
   // Capacity of one layer (candidates of one frame, or pairs of them for second-order costs).
   int max_layer_nodes = 1 << 16;
+  // Depth as a continuous signed quantity per link (depth_model.h): the output depth of every
+  // link, in or out of the image plane, comes from a fixed-lag smoother given the chosen signs.
+  // Off: the paper's clamp (dz = sqrt(L^2 - l^2), 0 when l >= L) and carried signs in the plane.
+  bool continuous_depth = true;
+  // Sign confidence of a decided link: the share of right signs measured at its cost margin
+  // (nats to the best path with that sign the other way), interpolated between the knots of
+  // kConfidenceMarginKnots. The costs are not true likelihoods, so the margin's meaning is
+  // measured, on CMU training clips only (scripts/fit_confidence; docs/ACCURACY.md).
+  std::array<float, 8> confidence_by_margin = kConfidenceByMargin;
+  // The same for links in the plane, whose sign the depth smoother gives: the share measured at
+  // |dz| / sigma of its posterior, on the same knots.
+  std::array<float, 8> confidence_in_plane = kConfidenceInPlane;
+  // Image evidence (occlusion cues, push() with evidence): a cue's order is scored as
+  // -log(c sigmoid(dz / s) + (1 - c) sigmoid(-dz / s)), dz the candidate's depth difference at
+  // the cue's point and s this softness (px): nearer than s both orders are plausible.
+  float evidence_softness_px = 4.0f;
   // Whole-clip decoding: the ring grows with the clip instead of holding lag+1 layers, and
   // layers are sized to what they hold. Allocates per frame; for offline use only.
   bool batch = false;
@@ -77,9 +107,18 @@ struct PoseEstimate {
   // Links whose sign could differ from the previous frame's (flips the gating allowed, and links
   // entering the image plane); all others kept their sign from frame - 1.
   FlipMask variable = 0;
-  // Per link: probability that its depth sign is right, from the cost margin to the best
-  // solution with that link's sign the other way (0.5 for one-state links).
+  // Per link: probability that its depth sign is right. Decided (two-state) links: from the
+  // cost margin to the best solution with that link's sign the other way. In-plane links: from
+  // the depth smoother's posterior (|dz| / sigma, through confidence_in_plane), or 0.5 without
+  // continuous depth.
   std::array<float, kMaxLinks> sign_confidence{};
+  // Per link: the cost margin behind a decided sign (nats; infinity if no path had it the other
+  // way; -1 for links in the plane, whose sign the smoother gives, with sign_z = |dz| / sigma).
+  std::array<float, kMaxLinks> sign_z{};
+  std::array<float, kMaxLinks> sign_margin{};
+  // Per link: the output signed depth offset (px) and its posterior std. dev. (0 if unknown).
+  std::array<float, kMaxLinks> dz{};
+  std::array<float, kMaxLinks> dz_sigma{};
 };
 
 struct DecoderStats {
@@ -108,6 +147,9 @@ class FlipDecoder {
   // Feeds the next frame's 2D joints (image px). When a frame becomes final (lag frames later)
   // writes it to `out` and returns true. Allocates nothing.
   bool push(const Joints2& px, PoseEstimate& out);
+  // The same, with the frame's image evidence (may be null): each cue is a cost on every
+  // candidate pose of this frame, inside the search (exact). Not kept after the call.
+  bool push(const Joints2& px, const ImageEvidence* evidence, PoseEstimate& out);
   // After the last frame: finalizes the next pending frame; returns false when none is left.
   bool flush(PoseEstimate& out);
 

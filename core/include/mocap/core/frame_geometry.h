@@ -55,6 +55,10 @@ Joints3 pose_from_mask(const FrameGeometry& g, FlipMask mask, BodyKind body);
 // a reconstruction outputs once it has decided the signs of one-state links too.
 Joints3 pose_from_signs(const FrameGeometry& g, FlipMask signs, BodyKind body);
 
+// The 3D pose with each link at the given signed depth offset (px).
+Joints3 pose_from_depths(const FrameGeometry& g, const std::array<float, kMaxLinks>& dz,
+                         BodyKind body);
+
 // The signed depth offset of link l under a mask.
 inline float signed_dz(const FrameGeometry& g, FlipMask mask, int l) {
   return (mask >> l & 1U) ? g.dz[l] : -g.dz[l];

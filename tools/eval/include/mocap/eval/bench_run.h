@@ -16,6 +16,8 @@ struct BenchOptions {
   double noise_px = 1;
   int repeats = 3;             // each timing is the best of this many runs (noisy machines)
   int exhaustive_frames = 300;  // the exhaustive decoder is timed on the clip's first frames
+  bool continuous_depth = true;  // the depth smoother on (the default decoder)
+  bool evidence = true;          // simulated occlusion cues pushed with every frame
 };
 
 // Per-frame decode cost for the upper and the full body, the fast and the exhaustive decoder on

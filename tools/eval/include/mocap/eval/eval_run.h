@@ -13,10 +13,12 @@
 #include "mocap/core/flip_decoder.h"
 #include "mocap/core/result.h"
 #include "mocap/core/scene.h"
+#include "mocap/eval/evidence_sim.h"
 
 namespace mocap::eval {
 
 enum class InitMode { truth, none };
+enum class EvidenceMode { none, occlusion };
 
 struct EvalOptions {
   std::string clip_name;  // reported only
@@ -24,6 +26,9 @@ struct EvalOptions {
   SceneOptions scene{};
   DecoderConfig decoder{};
   InitMode init = InitMode::none;
+  // Simulated image evidence pushed with every frame (evidence_sim.h): an idealised tracker.
+  EvidenceMode evidence = EvidenceMode::none;
+  EvidenceSimOptions evidence_sim{};
   bool baselines = true;
 };
 
