@@ -17,6 +17,10 @@ mocap_test_suite(mocap_core_tests core mocap_core)
 mocap_test_suite(mocap_eval_tests eval mocap_eval)
 target_include_directories(mocap_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_include_directories(mocap_eval_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+# The simulated camera; mocap_eval brings the allocation counter. The solids' geometry is tested
+# through the library's internal header.
+mocap_test_suite(mocap_sim_tests sim mocap_sim mocap_eval opencv_imgproc)
+target_include_directories(mocap_sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/platform/sim/src)
 
 # The command line: clear failures, and the install layout.
 add_test(NAME mocap_cli.missing_file_fails COMMAND mocap eval --bvh ${CMAKE_BINARY_DIR}/no-such.bvh)
@@ -27,3 +31,17 @@ add_test(NAME mocap_cli.install COMMAND ${CMAKE_COMMAND} --install ${CMAKE_BINAR
 add_test(NAME mocap_cli.installed_binary_runs COMMAND ${CMAKE_BINARY_DIR}/test-install/bin/mocap bench --repeats 1 --exhaustive-frames 2)
 set_tests_properties(mocap_cli.install PROPERTIES FIXTURES_SETUP installed)
 set_tests_properties(mocap_cli.installed_binary_runs PROPERTIES FIXTURES_REQUIRED installed PASS_REGULAR_EXPRESSION "allocations_per_frame")
+
+# `mocap render` on the bundled CMU excerpt: a short video and its truth; and clear failures.
+add_test(NAME mocap_cli.render_fixture COMMAND mocap render --bvh ${MOCAP_FIXTURES_DIR}/cmu_05_02_excerpt.bvh
+         --out ${CMAKE_BINARY_DIR}/render-test.avi --truth ${CMAKE_BINARY_DIR}/render-test.csv --frames 5 --body full)
+set_tests_properties(mocap_cli.render_fixture PROPERTIES PASS_REGULAR_EXPRESSION "5 frames, 640x480")
+add_test(NAME mocap_cli.render_truth_has_header COMMAND ${CMAKE_COMMAND} -E cat ${CMAKE_BINARY_DIR}/render-test.csv)
+set_tests_properties(mocap_cli.render_truth_has_header PROPERTIES DEPENDS mocap_cli.render_fixture
+                     PASS_REGULAR_EXPRESSION "frame,sequence,time_s,repeated,head_u,head_v,head_visible.*right_ankle_visible\n4,4,")
+add_test(NAME mocap_cli.render_unwritable_output_fails COMMAND mocap render --bvh ${MOCAP_FIXTURES_DIR}/cmu_05_02_excerpt.bvh
+         --out ${CMAKE_BINARY_DIR}/no-such-dir/x.avi --frames 1)
+set_tests_properties(mocap_cli.render_unwritable_output_fails PROPERTIES PASS_REGULAR_EXPRESSION "cannot write video")
+add_test(NAME mocap_cli.render_bad_skin_fails COMMAND mocap render --bvh ${MOCAP_FIXTURES_DIR}/cmu_05_02_excerpt.bvh
+         --out ${CMAKE_BINARY_DIR}/x.avi --skin beige)
+set_tests_properties(mocap_cli.render_bad_skin_fails PROPERTIES PASS_REGULAR_EXPRESSION "unknown skin tone 'beige'")

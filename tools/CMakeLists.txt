@@ -6,7 +6,9 @@ target_link_libraries(mocap_eval PUBLIC mocap_core nlohmann_json::nlohmann_json 
 
 file(GLOB MOCAP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mocap/*.cc)
 add_executable(mocap ${MOCAP_CLI_SOURCES})
-target_link_libraries(mocap PRIVATE mocap_eval CLI11::CLI11 mocap_warnings)
+# `mocap render` writes videos and pictures: only the tool needs videoio and imgcodecs.
+find_package(OpenCV REQUIRED COMPONENTS videoio imgcodecs)
+target_link_libraries(mocap PRIVATE mocap_eval mocap_sim opencv_videoio opencv_imgcodecs CLI11::CLI11 mocap_warnings)
 install(TARGETS mocap RUNTIME DESTINATION bin)
 # `mocap bench` decodes the bundled CMU clip unless told otherwise; installed beside the tool.
 install(FILES ${PROJECT_SOURCE_DIR}/tests/fixtures/cmu_05_02.bvh
