@@ -35,10 +35,11 @@ set_tests_properties(mocap_cli.installed_binary_runs PROPERTIES FIXTURES_REQUIRE
 # `mocap render` on the bundled CMU excerpt: a short video and its truth; and clear failures.
 add_test(NAME mocap_cli.render_fixture COMMAND mocap render --bvh ${MOCAP_FIXTURES_DIR}/cmu_05_02_excerpt.bvh
          --out ${CMAKE_BINARY_DIR}/render-test.avi --truth ${CMAKE_BINARY_DIR}/render-test.csv --frames 5 --body full)
-set_tests_properties(mocap_cli.render_fixture PROPERTIES PASS_REGULAR_EXPRESSION "5 frames, 640x480")
+set_tests_properties(mocap_cli.render_fixture PROPERTIES PASS_REGULAR_EXPRESSION "5 frames, 640x480"
+                     FIXTURES_SETUP rendered)
 add_test(NAME mocap_cli.render_truth_has_header COMMAND ${CMAKE_COMMAND} -E cat ${CMAKE_BINARY_DIR}/render-test.csv)
-set_tests_properties(mocap_cli.render_truth_has_header PROPERTIES DEPENDS mocap_cli.render_fixture
-                     PASS_REGULAR_EXPRESSION "frame,sequence,time_s,repeated,head_u,head_v,head_visible.*right_ankle_visible\n4,4,")
+set_tests_properties(mocap_cli.render_truth_has_header PROPERTIES FIXTURES_REQUIRED rendered
+                     PASS_REGULAR_EXPRESSION "^frame,sequence,time_s,repeated,head_u,head_v,head_visible,.*,right_ankle_visible.0,0,0.000000,0,.*.4,4,0.133333,0,")
 add_test(NAME mocap_cli.render_unwritable_output_fails COMMAND mocap render --bvh ${MOCAP_FIXTURES_DIR}/cmu_05_02_excerpt.bvh
          --out ${CMAKE_BINARY_DIR}/no-such-dir/x.avi --frames 1)
 set_tests_properties(mocap_cli.render_unwritable_output_fails PROPERTIES PASS_REGULAR_EXPRESSION "cannot write video")

@@ -1,9 +1,9 @@
 // Google Benchmark: the simulated camera's cost per 640x480 frame on the bundled CMU 05_02 clip
 // (items/s = frames/s): the renderer alone, and whole captures in BGR and YUV420.
-#include <benchmark/benchmark.h>
-
 #include <fstream>
 #include <sstream>
+
+#include <benchmark/benchmark.h>
 
 #include "mocap/core/bvh.h"
 #include "mocap/core/scene.h"
@@ -68,7 +68,8 @@ void BM_CaptureFrame(benchmark::State& state, mocap::sim::PixelFormat format) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK_CAPTURE(BM_CaptureFrame, bgr, mocap::sim::PixelFormat::bgr)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_CaptureFrame, bgr, mocap::sim::PixelFormat::bgr)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_CaptureFrame, yuv420, mocap::sim::PixelFormat::yuv420)
     ->Unit(benchmark::kMillisecond);
 

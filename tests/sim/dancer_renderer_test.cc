@@ -5,7 +5,6 @@
 #include <random>
 
 #include <Eigen/Geometry>
-
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 
@@ -26,10 +25,13 @@ TEST(DancerRenderer, TposeShowsSkinAtHeadAndHandsCostumeAtTorsoAndBeltAtWaist) {
   const Joints3 p = test::tpose();
   r.render(p, test::kHeightPx);
   // Face: between the neck and the top of the head.
-  EXPECT_EQ(label_at(r, 0.4f * uv(p, Joint::neck) + 0.6f * uv(p, Joint::head)), PartLabel::skin_head);
+  EXPECT_EQ(label_at(r, 0.4f * uv(p, Joint::neck) + 0.6f * uv(p, Joint::head)),
+            PartLabel::skin_head);
   // Hands a little beyond the wrists, forearms between elbow and wrist.
-  EXPECT_EQ(label_at(r, uv(p, Joint::left_wrist) + Eigen::Vector2f(16, 0)), PartLabel::skin_hand_left);
-  EXPECT_EQ(label_at(r, uv(p, Joint::right_wrist) - Eigen::Vector2f(16, 0)), PartLabel::skin_hand_right);
+  EXPECT_EQ(label_at(r, uv(p, Joint::left_wrist) + Eigen::Vector2f(16, 0)),
+            PartLabel::skin_hand_left);
+  EXPECT_EQ(label_at(r, uv(p, Joint::right_wrist) - Eigen::Vector2f(16, 0)),
+            PartLabel::skin_hand_right);
   EXPECT_EQ(label_at(r, 0.5f * (uv(p, Joint::left_elbow) + uv(p, Joint::left_wrist))),
             PartLabel::skin_forearm_left);
   EXPECT_EQ(label_at(r, 0.5f * (uv(p, Joint::right_elbow) + uv(p, Joint::right_wrist))),
@@ -39,7 +41,8 @@ TEST(DancerRenderer, TposeShowsSkinAtHeadAndHandsCostumeAtTorsoAndBeltAtWaist) {
   EXPECT_EQ(label_at(r, 0.5f * (uv(p, Joint::left_shoulder) + uv(p, Joint::left_elbow))),
             PartLabel::costume);
   EXPECT_EQ(label_at(r, uv(p, Joint::waist)), PartLabel::belt);
-  EXPECT_EQ(label_at(r, uv(p, Joint::left_ankle) + Eigen::Vector2f(0, 8)), PartLabel::skin_foot_left);
+  EXPECT_EQ(label_at(r, uv(p, Joint::left_ankle) + Eigen::Vector2f(0, 8)),
+            PartLabel::skin_foot_left);
   EXPECT_EQ(label_at(r, uv(p, Joint::left_knee)), PartLabel::costume);
   EXPECT_EQ(label_at(r, {5, 5}), PartLabel::background);
   for (int j = 0; j < kJointCount; ++j)

@@ -42,10 +42,10 @@ TEST(PoseSource, TposeKeepsTheLinkLengthsWithArmsLevelAndOutToTheSides) {
   EXPECT_GT(t[index(Joint::left_wrist)].x(), t[index(Joint::left_elbow)].x());
   EXPECT_LT(t[index(Joint::right_wrist)].x(), t[index(Joint::right_elbow)].x());
   // Feet on the reference's floor.
-  EXPECT_NEAR(std::min(t[index(Joint::left_ankle)].y(), t[index(Joint::right_ankle)].y()),
-              std::min(reference[index(Joint::left_ankle)].y(),
-                       reference[index(Joint::right_ankle)].y()),
-              1e-3);
+  EXPECT_NEAR(
+      std::min(t[index(Joint::left_ankle)].y(), t[index(Joint::right_ankle)].y()),
+      std::min(reference[index(Joint::left_ankle)].y(), reference[index(Joint::right_ankle)].y()),
+      1e-3);
 }
 
 TEST(PoseSource, CalibrationHoldsTheTposeThenBlendsIntoTheClip) {
@@ -55,9 +55,10 @@ TEST(PoseSource, CalibrationHoldsTheTposeThenBlendsIntoTheClip) {
   EXPECT_EQ(box.pose_at(0.0)[index(Joint::left_wrist)], box.tpose()[index(Joint::left_wrist)]);
   EXPECT_EQ(box.pose_at(0.99)[index(Joint::head)], box.tpose()[index(Joint::head)]);
   EXPECT_EQ(box.pose_at(1.5)[index(Joint::head)], clip.pose_at(0)[index(Joint::head)]);
-  EXPECT_EQ(box.pose_at(2.5)[index(Joint::left_wrist)], clip.pose_at(1.0)[index(Joint::left_wrist)]);
-  const Eigen::Vector3f half = 0.5f * (box.tpose()[index(Joint::left_wrist)] +
-                                       clip.pose_at(0)[index(Joint::left_wrist)]);
+  EXPECT_EQ(box.pose_at(2.5)[index(Joint::left_wrist)],
+            clip.pose_at(1.0)[index(Joint::left_wrist)]);
+  const Eigen::Vector3f half =
+      0.5f * (box.tpose()[index(Joint::left_wrist)] + clip.pose_at(0)[index(Joint::left_wrist)]);
   EXPECT_LT((box.pose_at(1.25)[index(Joint::left_wrist)] - half).norm(), 1e-3);
 }
 

@@ -203,7 +203,8 @@ TEST(SimulatedCamera, WeakPerspectiveEnlargesADancerNearerTheCamera) {
   cv::Mat f = camera.allocate_frame();
   FrameTruth t = camera.allocate_truth();
   ASSERT_TRUE(camera.capture(f, t).ok());
-  const float span = t.joints2[index(Joint::left_wrist)].x() - t.joints2[index(Joint::right_wrist)].x();
+  const float span =
+      t.joints2[index(Joint::left_wrist)].x() - t.joints2[index(Joint::right_wrist)].x();
   const float ortho = near[index(Joint::left_wrist)].x() - near[index(Joint::right_wrist)].x();
   EXPECT_NEAR(span / ortho, 1000.0 / 900.0, 1e-4);
 }

@@ -143,16 +143,17 @@ int run_render_command(RenderArgs& a) {
   }
   if (progress) std::fprintf(stderr, "\n");
   if (csv.is_open() && !csv.flush()) return fail("writing truth CSV '" + a.truth + "' failed");
-  std::fprintf(stderr, "mocap render: %d frames, %dx%d at %g fps -> %s\n", written,
-               a.camera.width, a.camera.height, a.camera.fps, a.out.c_str());
+  std::fprintf(stderr, "mocap render: %d frames, %dx%d at %g fps -> %s\n", written, a.camera.width,
+               a.camera.height, a.camera.fps, a.out.c_str());
   return 0;
 }
 }  // namespace
 
 Command add_render_command(CLI::App& app) {
   auto* render = app.add_subcommand(
-      "render", "Film a BVH clip with the simulated camera: a video a person can watch and the "
-                "true joints of every frame");
+      "render",
+      "Film a BVH clip with the simulated camera: a video a person can watch and the "
+      "true joints of every frame");
   auto a = std::make_shared<RenderArgs>();
   auto& c = a->camera;
   render->add_option("--bvh", a->bvh, "BVH file")->required()->check(CLI::ExistingFile);
@@ -162,8 +163,10 @@ Command add_render_command(CLI::App& app) {
       ->check(CLI::Range(1, 10000000));
   render->add_option("--map", a->map_path, "JSON object: model joint name -> BVH joint name")
       ->check(CLI::ExistingFile);
-  render->add_option("--body", a->body, "upper | full (joints in the truth CSV; legs are drawn "
-                                        "whenever the clip has them)")
+  render
+      ->add_option("--body", a->body,
+                   "upper | full (joints in the truth CSV; legs are drawn "
+                   "whenever the clip has them)")
       ->check(CLI::IsMember({"upper", "full"}));
   render->add_option("--skin", a->skin, "light | medium | dark | palette index (0 = lightest)");
   render->add_option("--costume", a->costume,

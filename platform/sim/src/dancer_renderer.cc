@@ -38,12 +38,13 @@ struct Material {
   cv::Vec3d albedo;
   double specular;  // silk has a sheen, gold shines, skin barely
   double shininess;
-  bool metal;       // highlights take the albedo's colour
+  bool metal;  // highlights take the albedo's colour
 };
 
 Material material_of(BodyPart p, const Appearance& look) {
   const PartLabel l = label_of(p);
-  if (l == PartLabel::belt) return {cv::Vec3d(look.belt[0], look.belt[1], look.belt[2]), 0.7, 24, true};
+  if (l == PartLabel::belt)
+    return {cv::Vec3d(look.belt[0], look.belt[1], look.belt[2]), 0.7, 24, true};
   if (l == PartLabel::costume)
     return {cv::Vec3d(look.costume[0], look.costume[1], look.costume[2]), 0.18, 12, false};
   return {cv::Vec3d(look.skin[0], look.skin[1], look.skin[2]), 0.05, 10, false};

@@ -20,7 +20,8 @@ Joints3 lerp(const Joints3& a, const Joints3& b, float w) {
 }
 }  // namespace
 
-ClipPoses::ClipPoses(std::vector<Joints3> frames, double fps) : frames_(std::move(frames)), fps_(fps) {}
+ClipPoses::ClipPoses(std::vector<Joints3> frames, double fps)
+    : frames_(std::move(frames)), fps_(fps) {}
 
 Joints3 ClipPoses::pose_at(double t_s) const {
   if (frames_.empty()) return zero_joints();

@@ -6,20 +6,16 @@
 #include <cmath>
 #include <cstdint>
 
+#include "hash.h"
+
 namespace mocap::sim::detail {
 
 namespace {
-std::uint64_t mix(std::uint64_t x) {  // splitmix64's finaliser
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 // Uniform in [-1, 1] for an integer lattice point.
 double lattice(std::uint64_t seed, std::int64_t i, std::int64_t j) {
   const std::uint64_t h = mix(seed ^ mix(static_cast<std::uint64_t>(i) * 0x632be59bd9b4e019ULL ^
                                          static_cast<std::uint64_t>(j)));
-  return static_cast<double>(h >> 11) * (2.0 / 9007199254740992.0) - 1.0;
+  return 2 * unit_interval(h) - 1;
 }
 // Smooth value noise in [-1, 1], cells of `cell` pixels.
 double value_noise(std::uint64_t seed, double x, double y, double cell) {
@@ -71,16 +67,18 @@ cv::Mat paint_rehearsal_hall(int width, int height, const Appearance& look) {
         const double below = y - vy;                   // > 0 on the floor
         const double s = (x - vx) / below / board_ds;  // board coordinate, 1 per board
         const double board = std::floor(s);
-        const double across = s - board;               // 0..1 across the board
-        const double dist = h / below;                 // grows with distance from the camera
+        const double across = s - board;  // 0..1 across the board
+        const double dist = h / below;    // grows with distance from the camera
         // Boards come in lengths; each board's joints are staggered.
         const auto b = static_cast<std::int64_t>(board);
         const double stagger = 0.5 * (lattice(seed + 4, b, 0) + 1);
         const double piece = std::floor(dist / 1.1 + stagger);
         const auto p = static_cast<std::int64_t>(piece);
         const double tone = 1 + 0.09 * lattice(seed + 5, b, p);
-        const double grain = 5 * std::sin(2 * 3.14159 * (3 * across + 0.8 * value_noise(seed + 6, s * 8, dist * 25, 1.0))) +
-                             3 * value_noise(seed + 7, s * 40, dist * 6, 1.0);
+        const double grain =
+            5 * std::sin(2 * 3.14159 *
+                         (3 * across + 0.8 * value_noise(seed + 6, s * 8, dist * 25, 1.0))) +
+            3 * value_noise(seed + 7, s * 40, dist * 6, 1.0);
         double f = tone * (0.92 + 0.08 * y / h);
         // Dark seams between boards and at board ends, about a pixel wide.
         const double board_px = board_ds * below;

@@ -9,23 +9,20 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "hash.h"
+
 namespace mocap::sim {
 
 namespace {
 constexpr std::size_t kNoiseTableSize = std::size_t{1} << 18;
 constexpr int kNoiseFraction = 16;  // noise table values are in 1/16 levels
 
-std::uint64_t mix(std::uint64_t x) {  // splitmix64
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 // A uniform [0, 1) draw that depends only on (seed, frame, purpose), so any frame's randomness is
 // the same whatever was captured before it.
 double uniform(std::uint64_t seed, std::int64_t frame, std::uint64_t purpose) {
-  const std::uint64_t h = mix(mix(seed ^ purpose) ^ static_cast<std::uint64_t>(frame));
-  return static_cast<double>(h >> 11) / 9007199254740992.0;
+  const std::uint64_t h =
+      detail::mix(detail::mix(seed ^ purpose) ^ static_cast<std::uint64_t>(frame));
+  return detail::unit_interval(h);
 }
 bool listed(const std::vector<std::int64_t>& frames, std::int64_t f) {
   return std::find(frames.begin(), frames.end(), f) != frames.end();
@@ -53,8 +50,7 @@ Status validate(const CameraOptions& o) {
     return range_error("drop probability", s.drop_probability, "[0, 0.5]");
   if (!(s.repeat_probability >= 0 && s.repeat_probability <= 0.5))
     return range_error("repeat probability", s.repeat_probability, "[0, 0.5]");
-  if (!(o.pose_width > 0 && o.pose_height > 0))
-    return Error{"pose frame size must be positive"};
+  if (!(o.pose_width > 0 && o.pose_height > 0)) return Error{"pose frame size must be positive"};
   if (!(o.body_height_px > 0)) return range_error("body height", o.body_height_px, "(0, inf) px");
   if (!(o.weak_perspective_distance_px == 0 || o.weak_perspective_distance_px >= o.pose_height))
     return range_error("weak perspective distance", o.weak_perspective_distance_px,
@@ -73,7 +69,7 @@ SimulatedCamera::SimulatedCamera(const CameraOptions& options, const PoseSource&
       poses_(&poses),
       renderer_(options.width, options.height, options.look, options.sensor.blur),
       noise_table_(kNoiseTableSize) {
-  std::mt19937_64 rng(mix(options.seed ^ 0x6e6f697365ULL));
+  std::mt19937_64 rng(detail::mix(options.seed ^ 0x6e6f697365ULL));
   std::normal_distribution<float> normal(0.0f, options.sensor.noise_sigma * kNoiseFraction);
   for (auto& n : noise_table_)
     n = static_cast<std::int16_t>(std::clamp(std::lround(normal(rng)), -32000L, 32000L));
@@ -105,13 +101,15 @@ bool SimulatedCamera::finished() const {
 
 float SimulatedCamera::gain_at(double t_s) const {
   const double w = 2 * std::numbers::pi * t_s / options_.sensor.drift_period_s;
-  const double wave = 0.6 * std::sin(w + drift_phase_[0]) + 0.4 * std::sin(2.7 * w + drift_phase_[1]);
+  const double wave =
+      0.6 * std::sin(w + drift_phase_[0]) + 0.4 * std::sin(2.7 * w + drift_phase_[1]);
   return static_cast<float>(options_.look.light_level * (1 + options_.sensor.drift * wave));
 }
 
 bool SimulatedCamera::dropped(std::int64_t sequence) const {
   const SensorOptions& s = options_.sensor;
-  return listed(s.drop_frames, sequence) || uniform(options_.seed, sequence, 1) < s.drop_probability;
+  return listed(s.drop_frames, sequence) ||
+         uniform(options_.seed, sequence, 1) < s.drop_probability;
 }
 
 bool SimulatedCamera::repeats(std::int64_t sequence) const {
@@ -129,7 +127,8 @@ Joints3 SimulatedCamera::to_image(const Joints3& pose) const {
     double z = 0;
     for (int j = 0; j < joints; ++j) z += pose[j].z();
     z /= joints;
-    perspective = options_.weak_perspective_distance_px / (options_.weak_perspective_distance_px - z);
+    perspective =
+        options_.weak_perspective_distance_px / (options_.weak_perspective_distance_px - z);
   }
   const double cx = options_.pose_width / 2, cy = -options_.pose_height / 2;
   const double scale = options_.height / options_.pose_height;
@@ -138,8 +137,7 @@ Joints3 SimulatedCamera::to_image(const Joints3& pose) const {
     const Eigen::Vector3d p = pose[j].cast<double>();
     const double x = cx + (p.x() - cx) * perspective, y = cy + (p.y() - cy) * perspective;
     out[j] = Eigen::Vector3d(options_.width / 2.0 + (x - cx) * scale,
-                             -options_.height / 2.0 + (y - cy) * scale,
-                             p.z() * perspective * scale)
+                             -options_.height / 2.0 + (y - cy) * scale, p.z() * perspective * scale)
                  .cast<float>();
   }
   return out;
@@ -154,12 +152,13 @@ void SimulatedCamera::expose(std::int64_t sequence) {
   // Sensor: out = clamp(in * gain + noise), in fixed point (12 fractional bits), each row reading
   // the pre-drawn noise from its own random place.
   const auto gain = static_cast<std::int32_t>(std::lround(gain_at(t) * 4096.0));
-  std::uint64_t state = mix(options_.seed ^ mix(static_cast<std::uint64_t>(sequence) + 17));
+  std::uint64_t state =
+      detail::mix(options_.seed ^ detail::mix(static_cast<std::uint64_t>(sequence) + 17));
   const cv::Mat& src = renderer_.image();
   const int row_bytes = options_.width * 3;
   const std::size_t span = kNoiseTableSize - static_cast<std::size_t>(row_bytes);
   for (int row = 0; row < options_.height; ++row) {
-    state = mix(state);
+    state = detail::mix(state);
     const std::int16_t* noise = noise_table_.data() + state % span;
     const auto* in = src.ptr<std::uint8_t>(row);
     auto* out = bgr_.ptr<std::uint8_t>(row);
@@ -176,7 +175,8 @@ void SimulatedCamera::expose(std::int64_t sequence) {
   last_.pose_time_s = t;
   last_.joints3 = pose;
   last_.legs = has_legs(pose);
-  for (int j = 0; j < kJointCount; ++j) last_.joints2[j] = Eigen::Vector2f(pose[j].x(), -pose[j].y());
+  for (int j = 0; j < kJointCount; ++j)
+    last_.joints2[j] = Eigen::Vector2f(pose[j].x(), -pose[j].y());
   last_.visible = renderer_.visible();
   renderer_.labels().copyTo(last_.labels);
   have_exposure_ = true;

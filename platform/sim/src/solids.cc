@@ -166,9 +166,9 @@ void build_solids(const Joints3& pose, double height_px, bool legs, Solids& out)
   const Eigen::Matrix3d head_axes = body_axes(head_up, shoulder_line);
   const double head_half_height = r.head_centre_below_top * H;
   const Vector3d head_centre = head - head_up * head_half_height;
-  add(ellipsoid(BodyPart::head, head_centre, head_axes,
-                Vector3d(r.head * H, head_half_height * 1.06,
-                         ansur::kHeadLength / 2 / ansur::kStature * H)));
+  add(ellipsoid(
+      BodyPart::head, head_centre, head_axes,
+      Vector3d(r.head * H, head_half_height * 1.06, ansur::kHeadLength / 2 / ansur::kStature * H)));
   // Neck: ANSUR neck circumference ~ 380 mm.
   add(round_cone(BodyPart::neck, neck, head_centre, 0.033 * H, 0.033 * H));
 
@@ -192,9 +192,9 @@ void build_solids(const Joints3& pose, double height_px, bool legs, Solids& out)
   // Belt: a flat band round the abdomen at the waist joint, a little proud of the dress.
   const double fall = abdomen_rise / abdomen_half_height;
   const double section = std::sqrt(std::max(0.0, 1 - fall * fall));
-  add(ellipsoid(BodyPart::belt, waist, pelvis_axes,
-                Vector3d(1.07 * section * abdomen_half_width, 0.028 * H,
-                         1.12 * section * 0.92 * depth)));
+  add(ellipsoid(
+      BodyPart::belt, waist, pelvis_axes,
+      Vector3d(1.07 * section * abdomen_half_width, 0.028 * H, 1.12 * section * 0.92 * depth)));
 
   // Arms: costume sleeves to the elbow, bare forearms and hands.
   const struct {
@@ -213,8 +213,7 @@ void build_solids(const Joints3& pose, double height_px, bool legs, Solids& out)
     add(round_cone(arm.fore, e, w, r.forearm_elbow * H, r.forearm_wrist * H));
     // Hand: about 0.108 H long (Winter Fig. 4.1), palm centre ~0.05 H past the wrist.
     const Vector3d along = unit_or(w - e, -Vector3d::UnitY());
-    add(round_cone(arm.hand, w + along * (0.02 * H), w + along * (0.07 * H), 0.024 * H,
-                   0.02 * H));
+    add(round_cone(arm.hand, w + along * (0.02 * H), w + along * (0.07 * H), 0.024 * H, 0.02 * H));
   }
 
   if (!legs) return;
@@ -252,8 +251,7 @@ std::uint32_t joint_parts(Joint j) {
     case Joint::left_shoulder:
       return bit(BodyPart::clavicle_left) | bit(BodyPart::upper_arm_left) | bit(BodyPart::chest);
     case Joint::right_shoulder:
-      return bit(BodyPart::clavicle_right) | bit(BodyPart::upper_arm_right) |
-             bit(BodyPart::chest);
+      return bit(BodyPart::clavicle_right) | bit(BodyPart::upper_arm_right) | bit(BodyPart::chest);
     case Joint::left_elbow: return bit(BodyPart::upper_arm_left) | bit(BodyPart::forearm_left);
     case Joint::right_elbow: return bit(BodyPart::upper_arm_right) | bit(BodyPart::forearm_right);
     case Joint::left_wrist: return bit(BodyPart::forearm_left) | bit(BodyPart::hand_left);

@@ -25,8 +25,8 @@ struct Solid {
 };
 
 struct Hit {
-  double z;                 // depth of the front surface (toward the camera is larger)
-  Eigen::Vector3d normal;   // unit, outward
+  double z;                // depth of the front surface (toward the camera is larger)
+  Eigen::Vector3d normal;  // unit, outward
 };
 
 Solid round_cone(BodyPart part, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double ra,

@@ -13,14 +13,14 @@ namespace mocap::sim {
 
 // Colours are cv::Vec3b in OpenCV's B, G, R order, as seen under full light at normal incidence.
 struct Appearance {
-  cv::Vec3b skin{105, 147, 217};     // palette "medium" (tone 5)
-  cv::Vec3b costume{110, 30, 170};   // magenta silk
-  cv::Vec3b belt{40, 170, 215};      // gold
-  cv::Vec3b wall{196, 210, 220};     // warm off-white plaster
-  cv::Vec3b floor{58, 104, 152};     // honey-coloured wooden boards
-  float light_level = 1.0f;          // global gain of the whole scene; (0, 4]
-  bool textured_background = true;   // false: flat wall and floor colours (for tests)
-  std::uint64_t background_seed = 7; // the hall's texture (wood grain, plaster)
+  cv::Vec3b skin{105, 147, 217};      // palette "medium" (tone 5)
+  cv::Vec3b costume{110, 30, 170};    // magenta silk
+  cv::Vec3b belt{40, 170, 215};       // gold
+  cv::Vec3b wall{196, 210, 220};      // warm off-white plaster
+  cv::Vec3b floor{58, 104, 152};      // honey-coloured wooden boards
+  float light_level = 1.0f;           // global gain of the whole scene; (0, 4]
+  bool textured_background = true;    // false: flat wall and floor colours (for tests)
+  std::uint64_t background_seed = 7;  // the hall's texture (wood grain, plaster)
 };
 
 struct SkinTone {

@@ -15,10 +15,25 @@ namespace mocap::sim {
 
 // The solids the body is made of (one id per solid; at most one solid per body part).
 enum class BodyPart : std::uint8_t {
-  head, neck, chest, abdomen, belt,
-  clavicle_left, clavicle_right, upper_arm_left, upper_arm_right,
-  forearm_left, forearm_right, hand_left, hand_right,
-  thigh_left, thigh_right, shank_left, shank_right, foot_left, foot_right,
+  head,
+  neck,
+  chest,
+  abdomen,
+  belt,
+  clavicle_left,
+  clavicle_right,
+  upper_arm_left,
+  upper_arm_right,
+  forearm_left,
+  forearm_right,
+  hand_left,
+  hand_right,
+  thigh_left,
+  thigh_right,
+  shank_left,
+  shank_right,
+  foot_left,
+  foot_right,
 };
 inline constexpr int kBodyPartCount = 19;
 inline constexpr std::uint8_t kNoPart = 255;  // part_ids() value of background pixels
@@ -37,10 +52,10 @@ class DancerRenderer {
   void render(const Joints3& pose, float body_height_px);
 
   // Results of the last render(), valid until the next one.
-  [[nodiscard]] const cv::Mat& image() const { return out_; }        // CV_8UC3, BGR
-  [[nodiscard]] const cv::Mat& labels() const { return labels_; }    // CV_8UC1, PartLabel
-  [[nodiscard]] const cv::Mat& part_ids() const { return parts_; }   // CV_8UC1, BodyPart/kNoPart
-  [[nodiscard]] const cv::Mat& depth() const { return depth_; }      // CV_32FC1, z; -inf = none
+  [[nodiscard]] const cv::Mat& image() const { return out_; }       // CV_8UC3, BGR
+  [[nodiscard]] const cv::Mat& labels() const { return labels_; }   // CV_8UC1, PartLabel
+  [[nodiscard]] const cv::Mat& part_ids() const { return parts_; }  // CV_8UC1, BodyPart/kNoPart
+  [[nodiscard]] const cv::Mat& depth() const { return depth_; }     // CV_32FC1, z; -inf = none
   // Per joint: inside the image and the front surface at its pixel belongs to one of the solids
   // the joint joins (so a wrist behind the torso is not visible). Only the joints the pose has.
   [[nodiscard]] const std::array<bool, kJointCount>& visible() const { return visible_; }

@@ -33,9 +33,9 @@ struct SensorOptions {
 };
 
 struct CameraOptions {
-  int width = 640;    // [16, 8192]; even (YUV420)
-  int height = 480;   // [16, 8192]; even
-  double fps = 30;    // (0, 1000]
+  int width = 640;   // [16, 8192]; even (YUV420)
+  int height = 480;  // [16, 8192]; even
+  double fps = 30;   // (0, 1000]
   PixelFormat format = PixelFormat::bgr;
   Appearance look;
   SensorOptions sensor;
@@ -61,8 +61,8 @@ struct FrameTruth {
   Joints2 joints2;  // true image joints, px (u right, v down)
   Joints3 joints3;  // true 3D joints, image px (x right, y up, z toward the camera)
   std::array<bool, kJointCount> visible{};  // see DancerRenderer::visible()
-  bool legs = false;           // the pose had legs (joints 9..14 meaningful)
-  cv::Mat labels;              // CV_8UC1 PartLabel image (allocate_truth() sizes it)
+  bool legs = false;                        // the pose had legs (joints 9..14 meaningful)
+  cv::Mat labels;                           // CV_8UC1 PartLabel image (allocate_truth() sizes it)
 };
 
 class SimulatedCamera {
@@ -99,9 +99,9 @@ class SimulatedCamera {
   const PoseSource* poses_;
   DancerRenderer renderer_;
   std::vector<std::int16_t> noise_table_;  // pre-drawn N(0, sigma) noise, fixed-point x16
-  cv::Mat bgr_;                             // the last exposure, after the sensor
-  cv::Mat yuv_;                             // its I420 conversion (yuv420 only)
-  FrameTruth last_;                         // truth of the last exposure (labels owned)
+  cv::Mat bgr_;                            // the last exposure, after the sensor
+  cv::Mat yuv_;                            // its I420 conversion (yuv420 only)
+  FrameTruth last_;                        // truth of the last exposure (labels owned)
   bool have_exposure_ = false;
   std::int64_t next_ = 0;
   std::array<double, 2> drift_phase_{};
