@@ -65,6 +65,13 @@ TEST(SimulatedCamera, Yuv420AndBgrShowTheSamePicture) {
   cv::absdiff(bgr, back, diff);
   const cv::Scalar mean = cv::mean(diff);
   for (int k = 0; k < 3; ++k) EXPECT_LT(mean[k], 3.0) << "channel " << k;
+  // Luma within a rounding step of OpenCV's; chroma differs only by 2x2 averaging vs sampling.
+  cv::Mat opencv_yuv;
+  cv::cvtColor(bgr, opencv_yuv, cv::COLOR_BGR2YUV_I420);
+  EXPECT_LE(cv::norm(yuv.rowRange(0, 480), opencv_yuv.rowRange(0, 480), cv::NORM_INF), 1);
+  EXPECT_LT(cv::norm(yuv.rowRange(480, 720), opencv_yuv.rowRange(480, 720), cv::NORM_L1) /
+                (240.0 * 640.0),
+            1.5);
   EXPECT_EQ(cv::norm(t1.labels, t2.labels, cv::NORM_INF), 0);
 }
 

@@ -7,8 +7,6 @@
 #include <random>
 #include <string>
 
-#include <opencv2/imgproc.hpp>
-
 #include "hash.h"
 
 namespace mocap::sim {
@@ -30,6 +28,38 @@ bool listed(const std::vector<std::int64_t>& frames, std::int64_t f) {
 Status range_error(const std::string& field, double value, const std::string& range) {
   return Error{field + " = " + std::to_string(value) + " is outside " + range};
 }
+// BGR -> I420 with BT.601 limited-range coefficients, the fixed-point ones of OpenCV's
+// COLOR_BGR2YUV_I420 (so COLOR_YUV2BGR_I420 inverts it), chroma from the mean of each 2x2 block.
+// Written out because cv::cvtColor may start its thread pool and allocate in the frame loop.
+void bgr_to_i420(const cv::Mat& bgr, cv::Mat& yuv) {
+  const int w = bgr.cols, h = bgr.rows;
+  std::uint8_t* y_plane = yuv.data;
+  std::uint8_t* u_plane = y_plane + static_cast<std::size_t>(w) * h;
+  std::uint8_t* v_plane = u_plane + static_cast<std::size_t>(w / 2) * (h / 2);
+  for (int row = 0; row < h; row += 2) {
+    const std::uint8_t* p[2] = {bgr.ptr<std::uint8_t>(row), bgr.ptr<std::uint8_t>(row + 1)};
+    std::uint8_t* y[2] = {y_plane + static_cast<std::size_t>(row) * w,
+                          y_plane + static_cast<std::size_t>(row + 1) * w};
+    std::uint8_t* u = u_plane + static_cast<std::size_t>(row / 2) * (w / 2);
+    std::uint8_t* v = v_plane + static_cast<std::size_t>(row / 2) * (w / 2);
+    for (int col = 0; col < w; col += 2) {
+      int b = 0, g = 0, r = 0;
+      for (int dy = 0; dy < 2; ++dy)
+        for (int dx = 0; dx < 2; ++dx) {
+          const std::uint8_t* px = p[dy] + 3 * (col + dx);
+          y[dy][col + dx] =
+              static_cast<std::uint8_t>(((66 * px[2] + 129 * px[1] + 25 * px[0] + 128) >> 8) + 16);
+          b += px[0];
+          g += px[1];
+          r += px[2];
+        }
+      // Sums of four pixels: the shift grows by 2.
+      u[col / 2] = static_cast<std::uint8_t>(((-38 * r - 74 * g + 112 * b + 512) >> 10) + 128);
+      v[col / 2] = static_cast<std::uint8_t>(((112 * r - 94 * g - 18 * b + 512) >> 10) + 128);
+    }
+  }
+}
+
 bool same_buffer_shape(const cv::Mat& m, int rows, int cols, int type) {
   return m.rows == rows && m.cols == cols && m.type() == type;
 }
@@ -167,7 +197,7 @@ void SimulatedCamera::expose(std::int64_t sequence) {
       out[i] = static_cast<std::uint8_t>(std::clamp(v, 0, 255));
     }
   }
-  if (options_.format == PixelFormat::yuv420) cv::cvtColor(bgr_, yuv_, cv::COLOR_BGR2YUV_I420);
+  if (options_.format == PixelFormat::yuv420) bgr_to_i420(bgr_, yuv_);
 
   last_.sequence = sequence;
   last_.timestamp_s = t;
