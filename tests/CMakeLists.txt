@@ -46,3 +46,16 @@ set_tests_properties(mocap_cli.render_unwritable_output_fails PROPERTIES PASS_RE
 add_test(NAME mocap_cli.render_bad_skin_fails COMMAND mocap render --bvh ${MOCAP_FIXTURES_DIR}/cmu_05_02_excerpt.bvh
          --out ${CMAKE_BINARY_DIR}/x.avi --skin beige)
 set_tests_properties(mocap_cli.render_bad_skin_fails PROPERTIES PASS_REGULAR_EXPRESSION "unknown skin tone 'beige'")
+
+# The shipped skin palette is what scripts/derive-skin-palette makes of the shared skin samples
+# (only where they are present; a fresh clone has the JSON alone).
+set(MOCAP_SKIN_SAMPLES ${MOCAP_SHARED_DATA_DIR}/skin/uci_skin_segmentation/Skin_NonSkin.txt)
+find_program(MOCAP_PYTHON3 python3)
+if(EXISTS ${MOCAP_SKIN_SAMPLES} AND MOCAP_PYTHON3)
+  add_test(NAME sim_palette.derive COMMAND ${MOCAP_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/derive-skin-palette
+           --samples ${MOCAP_SKIN_SAMPLES} --out ${CMAKE_BINARY_DIR}/skin_palette.json)
+  set_tests_properties(sim_palette.derive PROPERTIES FIXTURES_SETUP palette)
+  add_test(NAME sim_palette.matches_the_shipped_one COMMAND ${CMAKE_COMMAND} -E compare_files
+           ${CMAKE_BINARY_DIR}/skin_palette.json ${PROJECT_SOURCE_DIR}/data/sim/skin_palette.json)
+  set_tests_properties(sim_palette.matches_the_shipped_one PROPERTIES FIXTURES_REQUIRED palette)
+endif()

@@ -71,6 +71,18 @@ TEST(DancerRenderer, ForearmInFrontOfTheTorsoIsSeenAndBehindItIsHidden) {
   EXPECT_TRUE(r.visible()[index(Joint::right_wrist)]);
 }
 
+TEST(DancerRenderer, AnUpperBodyPoseIsDrawnWithoutLegs) {
+  DancerRenderer r(640, 480, Appearance{}, true);
+  Joints3 p = test::tpose();
+  const Eigen::Vector2f knee = uv(p, Joint::left_knee);
+  for (int j = index(Joint::left_hip); j < kJointCount; ++j) p[j].setZero();
+  r.render(p, test::kHeightPx);
+  EXPECT_EQ(label_at(r, knee), PartLabel::background);
+  EXPECT_EQ(label_at(r, uv(p, Joint::waist)), PartLabel::belt);
+  EXPECT_FALSE(r.visible()[index(Joint::left_knee)]);
+  EXPECT_TRUE(r.visible()[index(Joint::left_wrist)]);
+}
+
 TEST(DancerRenderer, ANewPoseLeavesNothingOfTheOldOne) {
   DancerRenderer moved(640, 480, Appearance{}, true), fresh(640, 480, Appearance{}, true);
   Joints3 p = test::tpose();
