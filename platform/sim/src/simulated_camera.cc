@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <random>
 #include <string>
@@ -26,7 +27,9 @@ bool listed(const std::vector<std::int64_t>& frames, std::int64_t f) {
   return std::find(frames.begin(), frames.end(), f) != frames.end();
 }
 Status range_error(const std::string& field, double value, const std::string& range) {
-  return Error{field + " = " + std::to_string(value) + " is outside " + range};
+  char shown[32];
+  std::snprintf(shown, sizeof shown, "%g", value);
+  return Error{field + " = " + shown + " is outside " + range};
 }
 // BGR -> I420 with BT.601 limited-range coefficients, the fixed-point ones of OpenCV's
 // COLOR_BGR2YUV_I420 (so COLOR_YUV2BGR_I420 inverts it), chroma from the mean of each 2x2 block.
