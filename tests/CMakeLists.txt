@@ -17,6 +17,10 @@ mocap_test_suite(mocap_core_tests core mocap_core)
 mocap_test_suite(mocap_eval_tests eval mocap_eval)
 target_include_directories(mocap_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_include_directories(mocap_eval_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+# The simulated camera; mocap_eval brings the allocation counter. The solids' geometry is tested
+# through the library's internal header.
+mocap_test_suite(mocap_sim_tests sim mocap_sim mocap_eval opencv_imgproc)
+target_include_directories(mocap_sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/platform/sim/src)
 
 # The command line: clear failures, and the install layout.
 add_test(NAME mocap_cli.missing_file_fails COMMAND mocap eval --bvh ${CMAKE_BINARY_DIR}/no-such.bvh)
@@ -27,3 +31,31 @@ add_test(NAME mocap_cli.install COMMAND ${CMAKE_COMMAND} --install ${CMAKE_BINAR
 add_test(NAME mocap_cli.installed_binary_runs COMMAND ${CMAKE_BINARY_DIR}/test-install/bin/mocap bench --repeats 1 --exhaustive-frames 2)
 set_tests_properties(mocap_cli.install PROPERTIES FIXTURES_SETUP installed)
 set_tests_properties(mocap_cli.installed_binary_runs PROPERTIES FIXTURES_REQUIRED installed PASS_REGULAR_EXPRESSION "allocations_per_frame")
+
+# `mocap render` on the bundled CMU excerpt: a short video and its truth; and clear failures.
+add_test(NAME mocap_cli.render_fixture COMMAND mocap render --bvh ${MOCAP_FIXTURES_DIR}/cmu_05_02_excerpt.bvh
+         --out ${CMAKE_BINARY_DIR}/render-test.avi --truth ${CMAKE_BINARY_DIR}/render-test.csv --frames 5 --body full)
+set_tests_properties(mocap_cli.render_fixture PROPERTIES PASS_REGULAR_EXPRESSION "5 frames, 640x480"
+                     FIXTURES_SETUP rendered)
+add_test(NAME mocap_cli.render_truth_has_header COMMAND ${CMAKE_COMMAND} -E cat ${CMAKE_BINARY_DIR}/render-test.csv)
+set_tests_properties(mocap_cli.render_truth_has_header PROPERTIES FIXTURES_REQUIRED rendered
+                     PASS_REGULAR_EXPRESSION "^frame,sequence,time_s,repeated,head_u,head_v,head_visible,.*,right_ankle_visible.0,0,0.000000,0,.*.4,4,0.133333,0,")
+add_test(NAME mocap_cli.render_unwritable_output_fails COMMAND mocap render --bvh ${MOCAP_FIXTURES_DIR}/cmu_05_02_excerpt.bvh
+         --out ${CMAKE_BINARY_DIR}/no-such-dir/x.avi --frames 1)
+set_tests_properties(mocap_cli.render_unwritable_output_fails PROPERTIES PASS_REGULAR_EXPRESSION "cannot write video")
+add_test(NAME mocap_cli.render_bad_skin_fails COMMAND mocap render --bvh ${MOCAP_FIXTURES_DIR}/cmu_05_02_excerpt.bvh
+         --out ${CMAKE_BINARY_DIR}/x.avi --skin beige)
+set_tests_properties(mocap_cli.render_bad_skin_fails PROPERTIES PASS_REGULAR_EXPRESSION "unknown skin tone 'beige'")
+
+# The shipped skin palette is what scripts/derive-skin-palette makes of the shared skin samples
+# (only where they are present; a fresh clone has the JSON alone).
+set(MOCAP_SKIN_SAMPLES ${MOCAP_SHARED_DATA_DIR}/skin/uci_skin_segmentation/Skin_NonSkin.txt)
+find_program(MOCAP_PYTHON3 python3)
+if(EXISTS ${MOCAP_SKIN_SAMPLES} AND MOCAP_PYTHON3)
+  add_test(NAME sim_palette.derive COMMAND ${MOCAP_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/derive-skin-palette
+           --samples ${MOCAP_SKIN_SAMPLES} --out ${CMAKE_BINARY_DIR}/skin_palette.json)
+  set_tests_properties(sim_palette.derive PROPERTIES FIXTURES_SETUP palette)
+  add_test(NAME sim_palette.matches_the_shipped_one COMMAND ${CMAKE_COMMAND} -E compare_files
+           ${CMAKE_BINARY_DIR}/skin_palette.json ${PROJECT_SOURCE_DIR}/data/sim/skin_palette.json)
+  set_tests_properties(sim_palette.matches_the_shipped_one PROPERTIES FIXTURES_REQUIRED palette)
+endif()
