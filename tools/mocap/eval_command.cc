@@ -4,7 +4,10 @@
 
 #include "cli_support.h"
 #include "command.h"
+#include "mocap/core/anatomical_prior.h"
+#include "mocap/core/pose_prior.h"
 #include "mocap/eval/eval_run.h"
+#include "mocap/eval/prior_file.h"
 
 namespace mocap::cli {
 
@@ -13,6 +16,13 @@ struct EvalArgs {
   std::string bvh, map_path, body = "upper", init = "none", cost = "velocity", decoder = "fast";
   eval::EvalOptions eo;
   bool json = false;
+  std::string prior_path;
+  float prior_weight = 1.0f;
+  PosePrior prior;
+  std::unique_ptr<PosePriorCost> prior_cost;
+  bool anatomy = false;
+  float anatomy_weight = 1.0f;
+  std::unique_ptr<AnatomicalPrior> anatomy_cost;
 };
 
 int run_eval_command(EvalArgs& a) {
@@ -25,6 +35,20 @@ int run_eval_command(EvalArgs& a) {
   a.eo.decoder.cost = *cost_from_name(a.cost);
   a.eo.decoder.decoder = *decoder_from_name(a.decoder);
   a.eo.decoder.noise_px = static_cast<float>(a.eo.scene.noise_px);
+  if (!a.prior_path.empty()) {
+    auto prior = eval::load_pose_prior(a.prior_path);
+    if (!prior) return fail(prior.error());
+    a.prior = std::move(*prior);
+    a.prior_cost = std::make_unique<PosePriorCost>(a.prior, a.eo.scene.body, a.prior_weight);
+    a.eo.unary_costs.push_back(a.prior_cost.get());
+  }
+  if (a.anatomy) {
+    AnatomyOptions options;
+    options.body = a.eo.scene.body;
+    options.weight = a.anatomy_weight;
+    a.anatomy_cost = std::make_unique<AnatomicalPrior>(options);
+    a.eo.unary_costs.push_back(a.anatomy_cost.get());
+  }
   auto result = eval::run_eval(text, a.eo);
   if (!result) return fail(a.bvh + ": " + result.error());
   print(*result, a.json);
@@ -64,6 +88,15 @@ Command add_eval_command(CLI::App& app) {
   eval->add_option("--plane", eo.decoder.geometry.plane_fraction,
                    "depth offsets below this share of the link length count as in the plane")
       ->check(CLI::Range(0.0, 1.0));
+  eval->add_option("--prior", a->prior_path,
+                   "learned pose prior file (e.g. data/prior/cmu_pose_prior.bin); default none")
+      ->check(CLI::ExistingFile);
+  eval->add_option("--prior-weight", a->prior_weight, "weight of the learned prior's nats")
+      ->check(CLI::Range(0.0, 100.0));
+  eval->add_flag("--anatomy", a->anatomy,
+                 "add the anatomical priors (soft costs past the normal ranges of motion)");
+  eval->add_option("--anatomy-weight", a->anatomy_weight, "weight of the anatomical priors")
+      ->check(CLI::Range(0.0, 100.0));
   eval->add_flag("--no-baselines", [a](std::int64_t) { a->eo.baselines = false; },
                  "skip the baselines");
   eval->add_flag("--json", a->json, "print the full result as JSON");

@@ -17,10 +17,12 @@ namespace {
 
 // Estimates for every frame of a scene from a decoder run with the given config.
 std::vector<PoseEstimate> decode(const Scene& scene, const DecoderConfig& config, bool init,
+                                 const std::vector<const UnaryCost*>& unary,
                                  double& us_per_frame, DecoderStats& stats,
                                  LinkLengths* lengths = nullptr) {
   std::vector<PoseEstimate> out(scene.observed.size());
   FlipDecoder decoder(config);
+  for (const UnaryCost* u : unary) decoder.add_unary_cost(u);
   if (init) decoder.set_initial_pose(scene.truth.front());
   PoseEstimate estimate;
   std::size_t n = 0;
@@ -76,7 +78,7 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
   double us = 0;
   DecoderStats stats;
   LinkLengths lengths;
-  const std::vector<PoseEstimate> online = decode(*scene, config, init, us, stats, &lengths);
+  const std::vector<PoseEstimate> online = decode(*scene, config, init, options.unary_costs, us, stats, &lengths);
   MetricsAccumulator metrics(body, scene->mm_per_px);
   for (std::size_t i = 0; i < online.size(); ++i) metrics.add(scene->truth[i], online[i].joints);
 
@@ -110,7 +112,7 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
     whole.batch = true;
     double batch_us = 0;
     DecoderStats batch_stats;
-    const auto batch = decode(*scene, whole, init, batch_us, batch_stats);
+    const auto batch = decode(*scene, whole, init, options.unary_costs, batch_us, batch_stats);
     b["batch"] = score_masks(*scene, online, body, [&](std::size_t i) { return batch[i].mask; });
   }
   {

@@ -25,6 +25,9 @@ struct EvalOptions {
   DecoderConfig decoder{};
   InitMode init = InitMode::none;
   bool baselines = true;
+  // Pose costs (priors) added to every candidate of the decoder and of the batch baseline; not
+  // owned, they must outlive run_eval.
+  std::vector<const UnaryCost*> unary_costs;
 };
 
 // Runs the evaluation on the text of a BVH file. Errors: bad BVH, unmappable skeleton, bad
