@@ -205,8 +205,76 @@ float PosePrior::cost(const Joints3& pose, BodyKind body) const {
   return sum;
 }
 
-float PosePriorCost::cost(const Joints3& pose, const FrameGeometry&) const {
-  return weight_ * prior_->cost(pose, body_);
+PosePriorCost::PosePriorCost(const PosePrior& prior, BodyKind body, float weight)
+    : prior_(&prior), body_(body), weight_(weight) {
+  for (int t = 0; t < kPriorTerms; ++t) {
+    const std::uint16_t links = prior_term_links(t);
+    int n = 0;
+    for (int l = 0; l < kMaxLinks; ++l)
+      if (links >> l & 1U) term_links_[static_cast<std::size_t>(t)][static_cast<std::size_t>(n++)] =
+          static_cast<std::int8_t>(l);
+    term_link_count_[static_cast<std::size_t>(t)] = n;
+  }
+}
+
+void PosePriorCost::build_tables(const FrameGeometry& g) const {
+  table_geometry_ = g;
+  built_ = true;
+  const int terms = link_count(body_);
+  for (int t = 0; t < terms; ++t) {
+    const auto& links = term_links_[static_cast<std::size_t>(t)];
+    const int n = term_link_count_[static_cast<std::size_t>(t)];
+    for (int s = 0; s < 1 << n; ++s) {
+      FlipMask mask = 0;
+      for (int i = 0; i < n; ++i)
+        if (s >> i & 1) mask = static_cast<FlipMask>(mask | 1U << links[static_cast<std::size_t>(i)]);
+      const PriorDirections d = prior_directions(pose_from_mask(g, mask, body_), body_);
+      tables_[static_cast<std::size_t>(t)][static_cast<std::size_t>(s)] =
+          (d.valid >> t & 1U) ? prior_->term_cost(t, d.dir[static_cast<std::size_t>(t)])
+                              : PosePrior::kUnknownCost;
+    }
+  }
+}
+
+bool PosePriorCost::served_by_tables(const Joints3& pose, FlipMask& mask) const {
+  if (!built_) return false;
+  mask = mask_from_pose(pose, body_);
+  const Joints3 expected = pose_from_mask(table_geometry_, mask, body_);
+  const int joints = joint_count(body_);
+  for (int j = 0; j < joints; ++j)
+    if (expected[static_cast<std::size_t>(j)] != pose[static_cast<std::size_t>(j)]) return false;
+  return true;
+}
+
+namespace {
+// Whether two frames give the same poses for every mask (what pose_from_mask reads).
+bool same_poses(const FrameGeometry& a, const FrameGeometry& b, BodyKind body) {
+  if (a.neck_px != b.neck_px) return false;
+  for (int l = 0; l < link_count(body); ++l)
+    if (a.d2[static_cast<std::size_t>(l)] != b.d2[static_cast<std::size_t>(l)] ||
+        a.dz[static_cast<std::size_t>(l)] != b.dz[static_cast<std::size_t>(l)])
+      return false;
+  return true;
+}
+}  // namespace
+
+float PosePriorCost::cost(const Joints3& pose, const FrameGeometry& g) const {
+  FlipMask mask = 0;
+  if (!served_by_tables(pose, mask)) {
+    if (built_ && same_poses(g, table_geometry_, body_)) return weight_ * prior_->cost(pose, body_);
+    build_tables(g);
+    if (!served_by_tables(pose, mask)) return weight_ * prior_->cost(pose, body_);
+  }
+  const int terms = link_count(body_);
+  float sum = 0;
+  for (int t = 0; t < terms; ++t) {
+    const auto& links = term_links_[static_cast<std::size_t>(t)];
+    const int n = term_link_count_[static_cast<std::size_t>(t)];
+    int s = 0;
+    for (int i = 0; i < n; ++i) s |= (mask >> links[static_cast<std::size_t>(i)] & 1) << i;
+    sum += tables_[static_cast<std::size_t>(t)][static_cast<std::size_t>(s)];
+  }
+  return weight_ * sum;
 }
 
 std::vector<std::uint8_t> PosePrior::serialize() const {
