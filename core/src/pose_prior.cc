@@ -23,11 +23,6 @@ const Vec3& at(const Joints3& p, Joint j) { return p[index(j)]; }
 
 bool nonzero(const Vec3& v) { return v.squaredNorm() > 1e-12f; }
 
-void set(PriorDirections& d, int term, const Vec3& v) {
-  d.dir[static_cast<std::size_t>(term)] = v;
-  d.valid = static_cast<std::uint16_t>(d.valid | 1U << term);
-}
-
 Vec3 link_vector(const Joints3& p, int l) {
   return at(p, kLinks[l].child) - at(p, kLinks[l].parent);
 }
@@ -105,43 +100,37 @@ std::uint16_t prior_term_links(int term) {
   }
 }
 
+bool prior_term_direction(const Joints3& p, BodyKind body, int term, Vec3& out) {
+  using namespace link;
+  if (term < 0 || term >= link_count(body)) return false;
+  const Vec3 up = at(p, Joint::neck) - at(p, Joint::waist);
+  const bool legs = term == left_thigh || term == right_thigh || term == left_shank ||
+                    term == right_shank;
+  BodyFrame f;
+  if (legs ? !make_body_frame(at(p, Joint::left_hip) - at(p, Joint::right_hip), up, f)
+           : !make_body_frame(at(p, Joint::left_shoulder) - at(p, Joint::right_shoulder), up, f))
+    return false;
+  switch (term) {
+    case torso: out = f.local(Vec3::UnitY()); return true;  // the lean: world up in T
+    case left_forearm:
+    case right_forearm:
+    case left_shank:
+    case right_shank:  // in the parent limb's carried frame
+      return carried(f, link_vector(p, link_to(kLinks[term].parent)), link_vector(p, term), out);
+    default: {
+      const Vec3 v = link_vector(p, term);
+      if (!nonzero(v)) return false;
+      out = f.local(v);
+      return true;
+    }
+  }
+}
+
 PriorDirections prior_directions(const Joints3& p, BodyKind body) {
   PriorDirections d;
-  const Vec3 up = at(p, Joint::neck) - at(p, Joint::waist);
-  BodyFrame t;
-  if (make_body_frame(at(p, Joint::left_shoulder) - at(p, Joint::right_shoulder), up, t)) {
-    set(d, kLeanTerm, t.local(Vec3::UnitY()));
-    for (int l : {link::head, link::left_clavicle, link::left_upper_arm, link::right_clavicle,
-                  link::right_upper_arm}) {
-      const Vec3 v = link_vector(p, l);
-      if (nonzero(v)) set(d, l, t.local(v));
-    }
-    Vec3 local;
-    if (carried(t, link_vector(p, link::left_upper_arm), link_vector(p, link::left_forearm), local))
-      set(d, link::left_forearm, local);
-    if (carried(t, link_vector(p, link::right_upper_arm), link_vector(p, link::right_forearm),
-                local))
-      set(d, link::right_forearm, local);
-    if (body == BodyKind::full) {
-      for (int l : {link::left_pelvis, link::right_pelvis}) {
-        const Vec3 v = link_vector(p, l);
-        if (nonzero(v)) set(d, l, t.local(v));
-      }
-    }
-  }
-  BodyFrame h;
-  if (body == BodyKind::full &&
-      make_body_frame(at(p, Joint::left_hip) - at(p, Joint::right_hip), up, h)) {
-    for (int l : {link::left_thigh, link::right_thigh}) {
-      const Vec3 v = link_vector(p, l);
-      if (nonzero(v)) set(d, l, h.local(v));
-    }
-    Vec3 local;
-    if (carried(h, link_vector(p, link::left_thigh), link_vector(p, link::left_shank), local))
-      set(d, link::left_shank, local);
-    if (carried(h, link_vector(p, link::right_thigh), link_vector(p, link::right_shank), local))
-      set(d, link::right_shank, local);
-  }
+  for (int t = 0; t < link_count(body); ++t)
+    if (prior_term_direction(p, body, t, d.dir[static_cast<std::size_t>(t)]))
+      d.valid = static_cast<std::uint16_t>(d.valid | 1U << t);
   return d;
 }
 
@@ -228,21 +217,32 @@ void PosePriorCost::build_tables(const FrameGeometry& g) const {
       FlipMask mask = 0;
       for (int i = 0; i < n; ++i)
         if (s >> i & 1) mask = static_cast<FlipMask>(mask | 1U << links[static_cast<std::size_t>(i)]);
-      const PriorDirections d = prior_directions(pose_from_mask(g, mask, body_), body_);
+      Vec3 dir;
       tables_[static_cast<std::size_t>(t)][static_cast<std::size_t>(s)] =
-          (d.valid >> t & 1U) ? prior_->term_cost(t, d.dir[static_cast<std::size_t>(t)])
-                              : PosePrior::kUnknownCost;
+          prior_term_direction(pose_from_mask(g, mask, body_), body_, t, dir)
+              ? prior_->term_cost(t, dir)
+              : PosePrior::kUnknownCost;
     }
   }
 }
 
 bool PosePriorCost::served_by_tables(const Joints3& pose, FlipMask& mask) const {
   if (!built_) return false;
-  mask = mask_from_pose(pose, body_);
-  const Joints3 expected = pose_from_mask(table_geometry_, mask, body_);
-  const int joints = joint_count(body_);
-  for (int j = 0; j < joints; ++j)
-    if (expected[static_cast<std::size_t>(j)] != pose[static_cast<std::size_t>(j)]) return false;
+  // pose == pose_from_mask(table_geometry_, mask) for the mask the pose shows, checked link by
+  // link with the same float operations as pose_from_mask (so the check is exact and cheap).
+  const FrameGeometry& g = table_geometry_;
+  if (pose[index(Joint::neck)] != Vec3(g.neck_px.x(), -g.neck_px.y(), 0.0f)) return false;
+  mask = 0;
+  const int links = link_count(body_);
+  for (int l = 0; l < links; ++l) {
+    const Vec3& parent = pose[index(kLinks[l].parent)];
+    const Vec3& child = pose[index(kLinks[l].child)];
+    const auto u = static_cast<std::size_t>(l);
+    const bool toward = child.z() > parent.z();
+    const float z = toward ? g.dz[u] : -g.dz[u];
+    if (child != parent + Vec3(g.d2[u].x(), g.d2[u].y(), z)) return false;
+    if (toward) mask = static_cast<FlipMask>(mask | 1U << l);
+  }
   return true;
 }
 

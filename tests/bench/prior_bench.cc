@@ -13,7 +13,7 @@ namespace {
 
 const std::string kPrior = MOCAP_PRIOR_FILE;
 
-// One frame's geometry, and candidate poses of it: a standing figure with every 7th depth sign
+// One frame's geometry, and candidate poses of it: a standing figure with every 61st depth sign
 // combination.
 mocap::FrameGeometry frame() {
   mocap::FrameGeometry g;
@@ -33,7 +33,7 @@ mocap::FrameGeometry frame() {
 std::vector<mocap::Joints3> poses() {
   const mocap::FrameGeometry g = frame();
   std::vector<mocap::Joints3> out;
-  for (unsigned m = 0; m < 1U << mocap::kMaxLinks; m += 7)
+  for (unsigned m = 0; m < 1U << mocap::kMaxLinks; m += 61)
     out.push_back(mocap::pose_from_mask(g, static_cast<mocap::FlipMask>(m), mocap::BodyKind::full));
   return out;
 }

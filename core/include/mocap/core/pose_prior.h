@@ -45,6 +45,8 @@ struct PriorDirections {
   std::uint16_t valid = 0;
 };
 PriorDirections prior_directions(const Joints3& pose, BodyKind body);
+// One term's direction alone (what prior_directions gives for it, bit for bit); false if invalid.
+bool prior_term_direction(const Joints3& pose, BodyKind body, int term, Eigen::Vector3f& out);
 
 // Cube-map binning of directions: 6 faces of n x n bins. bin() needs no normalisation.
 struct CubeMap {
