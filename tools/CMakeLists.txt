@@ -13,3 +13,5 @@ install(FILES ${PROJECT_SOURCE_DIR}/tests/fixtures/cmu_05_02.bvh
         DESTINATION share/mocapbox/clips)
 target_compile_definitions(mocap PRIVATE
   MOCAP_DEFAULT_CLIP="${PROJECT_SOURCE_DIR}/tests/fixtures/cmu_05_02.bvh")
+# The learned pose prior the box loads at start-up (docs/PRIOR.md).
+install(FILES ${PROJECT_SOURCE_DIR}/data/prior/cmu_pose_prior.bin DESTINATION share/mocapbox/prior)

@@ -81,29 +81,6 @@ bool has_length(const Joints3& p, Joint a, Joint b) {
   return (at(p, a) - at(p, b)).squaredNorm() > 1e-12f;
 }
 
-float collisions(const Joints3& p, BodyKind body, float h) {
-  const CapsuleRadii& r = kCapsuleRadii;
-  const Capsule torso{at(p, Joint::neck), at(p, Joint::waist), r.torso * h, r.torso * h};
-  if (!has_length(p, Joint::neck, Joint::waist)) return 0.0f;
-  float sum = 0;
-  for (auto [elbow, wrist] : {std::pair{Joint::left_elbow, Joint::left_wrist},
-                              std::pair{Joint::right_elbow, Joint::right_wrist}}) {
-    if (!has_length(p, elbow, wrist)) continue;
-    const Capsule forearm{at(p, elbow), at(p, wrist), r.forearm_elbow * h, r.forearm_wrist * h};
-    sum += overlap(forearm, torso);
-  }
-  if (body == BodyKind::full) {
-    const Capsule left{at(p, Joint::left_knee), at(p, Joint::left_ankle), r.shank_knee * h,
-                       r.shank_ankle * h};
-    const Capsule right{at(p, Joint::right_knee), at(p, Joint::right_ankle), r.shank_knee * h,
-                        r.shank_ankle * h};
-    if (has_length(p, Joint::left_knee, Joint::left_ankle) &&
-        has_length(p, Joint::right_knee, Joint::right_ankle))
-      sum += overlap(left, right);
-  }
-  return sum;
-}
-
 // The backward component of a distal link (forearm, shank) in its proximal link's carried frame.
 bool bent_back(const BodyFrame& f, const Vec3& proximal, const Vec3& distal, float& back,
                float& carry) {
@@ -127,48 +104,154 @@ std::string_view anatomy_term_name(AnatomyTerm t) {
   return "?";
 }
 
+namespace {
+
+// The parts of the anatomical cost: each reads a few links' signs (so the decoder's candidates
+// can be served from per-frame tables) and belongs to one term.
+enum class Part : std::uint8_t {
+  head, lean, facing, left_elbow, right_elbow, left_forearm_torso, right_forearm_torso,
+  left_knee, right_knee, shanks,
+};
+constexpr int kUpperParts = 7, kFullParts = 10;
+constexpr std::array<AnatomyTerm, kFullParts> kPartTerm{
+    AnatomyTerm::head_tilt,      AnatomyTerm::trunk_lean_back, AnatomyTerm::facing,
+    AnatomyTerm::elbow_backward, AnatomyTerm::elbow_backward,  AnatomyTerm::collision,
+    AnatomyTerm::collision,      AnatomyTerm::knee_forward,    AnatomyTerm::knee_forward,
+    AnatomyTerm::collision};
+
+constexpr std::uint16_t bits(std::initializer_list<int> links) {
+  unsigned m = 0;
+  for (int l : links) m |= 1U << l;
+  return static_cast<std::uint16_t>(m);
+}
+using namespace link;
+constexpr std::uint16_t kTrunk = bits({torso, left_clavicle, right_clavicle});
+constexpr std::uint16_t kPelvis = bits({torso, left_pelvis, right_pelvis});
+constexpr std::array<std::uint16_t, kFullParts> kPartLinks{
+    kTrunk | bits({head}),
+    kTrunk,
+    kTrunk,
+    kTrunk | bits({left_upper_arm, left_forearm}),
+    kTrunk | bits({right_upper_arm, right_forearm}),
+    bits({torso, left_clavicle, left_upper_arm, left_forearm}),
+    bits({torso, right_clavicle, right_upper_arm, right_forearm}),
+    kPelvis | bits({left_thigh, left_shank}),
+    kPelvis | bits({right_thigh, right_shank}),
+    kPelvis | bits({left_thigh, left_shank, right_thigh, right_shank}),
+};
+int part_count(BodyKind body) { return body == BodyKind::full ? kFullParts : kUpperParts; }
+
+bool trunk_frame(const Joints3& p, BodyFrame& f) {
+  return make_body_frame(at(p, Joint::left_shoulder) - at(p, Joint::right_shoulder),
+                         at(p, Joint::neck) - at(p, Joint::waist), f);
+}
+bool pelvis_frame(const Joints3& p, BodyFrame& f) {
+  return make_body_frame(at(p, Joint::left_hip) - at(p, Joint::right_hip),
+                         at(p, Joint::neck) - at(p, Joint::waist), f);
+}
+
+float elbow(const Joints3& p, Joint s, Joint e, Joint w) {
+  BodyFrame t;
+  float back = 0, carry = 0;
+  if (!trunk_frame(p, t) || !bent_back(t, at(p, e) - at(p, s), at(p, w) - at(p, e), back, carry))
+    return 0.0f;
+  return std::min(carry, 1.0f) * tail(back - kElbowBackFree, kElbowBackScale);
+}
+
+float knee(const Joints3& p, Joint hip, Joint k, Joint ankle) {
+  BodyFrame h;
+  float back = 0, carry = 0;
+  if (!pelvis_frame(p, h) || !bent_back(h, at(p, k) - at(p, hip), at(p, ankle) - at(p, k), back, carry))
+    return 0.0f;
+  return tail(-back - kKneeForwardFree, kKneeForwardScale);
+}
+
+Capsule forearm_capsule(const Joints3& p, Joint e, Joint w, float h) {
+  return {at(p, e), at(p, w), kCapsuleRadii.forearm_elbow * h, kCapsuleRadii.forearm_wrist * h};
+}
+Capsule shank_capsule(const Joints3& p, Joint k, Joint a, float h) {
+  return {at(p, k), at(p, a), kCapsuleRadii.shank_knee * h, kCapsuleRadii.shank_ankle * h};
+}
+
+float forearm_vs_torso(const Joints3& p, Joint e, Joint w, float h) {
+  if (!(h > 0.0f) || !has_length(p, Joint::neck, Joint::waist) || !has_length(p, e, w)) return 0.0f;
+  const float r = kCapsuleRadii.torso * h;
+  return overlap(forearm_capsule(p, e, w, h), {at(p, Joint::neck), at(p, Joint::waist), r, r});
+}
+
+float shanks(const Joints3& p, float h) {
+  if (!(h > 0.0f) || !has_length(p, Joint::left_knee, Joint::left_ankle) ||
+      !has_length(p, Joint::right_knee, Joint::right_ankle))
+    return 0.0f;
+  return overlap(shank_capsule(p, Joint::left_knee, Joint::left_ankle, h),
+                 shank_capsule(p, Joint::right_knee, Joint::right_ankle, h));
+}
+
+// One part's cost (unweighted nats).
+float part_cost(Part part, const Joints3& p, float h) {
+  BodyFrame t;
+  switch (part) {
+    case Part::head: {
+      const Vec3 v = at(p, Joint::head) - at(p, Joint::neck);
+      if (!trunk_frame(p, t) || !(v.squaredNorm() > 1e-12f)) return 0.0f;
+      return tail(kHeadMinCos - v.dot(t.up) / v.norm(), kHeadCosScale);
+    }
+    case Part::lean:
+      return trunk_frame(p, t) ? tail(t.forward.y() - kLeanBackFree, kLeanBackScale) : 0.0f;
+    case Part::facing:
+      return trunk_frame(p, t) ? tail(kFacingMinCos - t.forward.z(), kFacingScale) : 0.0f;
+    case Part::left_elbow: return elbow(p, Joint::left_shoulder, Joint::left_elbow, Joint::left_wrist);
+    case Part::right_elbow:
+      return elbow(p, Joint::right_shoulder, Joint::right_elbow, Joint::right_wrist);
+    case Part::left_forearm_torso: return forearm_vs_torso(p, Joint::left_elbow, Joint::left_wrist, h);
+    case Part::right_forearm_torso:
+      return forearm_vs_torso(p, Joint::right_elbow, Joint::right_wrist, h);
+    case Part::left_knee: return knee(p, Joint::left_hip, Joint::left_knee, Joint::left_ankle);
+    case Part::right_knee: return knee(p, Joint::right_hip, Joint::right_knee, Joint::right_ankle);
+    case Part::shanks: return shanks(p, h);
+  }
+  return 0.0f;
+}
+
+// A part's share of the cost: its term's weight times its value (the overall weight comes last).
+float weighted_part(const AnatomyOptions& o, int part, const Joints3& p, float h) {
+  const AnatomyTerm term = kPartTerm[static_cast<std::size_t>(part)];
+  return o.term_weight[static_cast<std::size_t>(term)] * part_cost(static_cast<Part>(part), p, h);
+}
+
+}  // namespace
+
 std::array<float, kAnatomyTermCount> anatomy_terms(const Joints3& p, BodyKind body,
                                                    float height_px) {
   std::array<float, kAnatomyTermCount> out{};
-  const auto term = [&](AnatomyTerm t) -> float& { return out[static_cast<std::size_t>(t)]; };
-  const Vec3 up = at(p, Joint::neck) - at(p, Joint::waist);
-  BodyFrame t;
-  if (make_body_frame(at(p, Joint::left_shoulder) - at(p, Joint::right_shoulder), up, t)) {
-    const Vec3 head = at(p, Joint::head) - at(p, Joint::neck);
-    if (head.squaredNorm() > 1e-12f) term(AnatomyTerm::head_tilt) =
-        tail(kHeadMinCos - head.dot(t.up) / head.norm(), kHeadCosScale);
-    term(AnatomyTerm::trunk_lean_back) = tail(t.forward.y() - kLeanBackFree, kLeanBackScale);
-    term(AnatomyTerm::facing) = tail(kFacingMinCos - t.forward.z(), kFacingScale);
-    for (auto [s, e, w] : {std::tuple{Joint::left_shoulder, Joint::left_elbow, Joint::left_wrist},
-                           std::tuple{Joint::right_shoulder, Joint::right_elbow,
-                                      Joint::right_wrist}}) {
-      float back = 0, carry = 0;
-      if (bent_back(t, at(p, e) - at(p, s), at(p, w) - at(p, e), back, carry))
-        term(AnatomyTerm::elbow_backward) +=
-            std::min(carry, 1.0f) * tail(back - kElbowBackFree, kElbowBackScale);
-    }
-  }
-  BodyFrame h;
-  if (body == BodyKind::full &&
-      make_body_frame(at(p, Joint::left_hip) - at(p, Joint::right_hip), up, h)) {
-    for (auto [hip, knee, ankle] :
-         {std::tuple{Joint::left_hip, Joint::left_knee, Joint::left_ankle},
-          std::tuple{Joint::right_hip, Joint::right_knee, Joint::right_ankle}}) {
-      float back = 0, carry = 0;
-      if (bent_back(h, at(p, knee) - at(p, hip), at(p, ankle) - at(p, knee), back, carry))
-        term(AnatomyTerm::knee_forward) += tail(-back - kKneeForwardFree, kKneeForwardScale);
-    }
-  }
-  if (height_px > 0.0f) term(AnatomyTerm::collision) = collisions(p, body, height_px);
+  for (int part = 0; part < part_count(body); ++part)
+    out[static_cast<std::size_t>(kPartTerm[static_cast<std::size_t>(part)])] +=
+        part_cost(static_cast<Part>(part), p, height_px);
   return out;
 }
 
-float AnatomicalPrior::cost(const Joints3& pose, const FrameGeometry& g) const {
-  const auto terms = anatomy_terms(pose, options_.body, g.height_px);
+AnatomicalPrior::AnatomicalPrior(const AnatomyOptions& options)
+    : options_(options),
+      tables_(std::span(kPartLinks).first(static_cast<std::size_t>(part_count(options.body))),
+              options.body) {}
+
+float AnatomicalPrior::direct(const Joints3& pose, float height_px) const {
   float sum = 0;
-  for (int i = 0; i < kAnatomyTermCount; ++i)
-    sum += options_.term_weight[static_cast<std::size_t>(i)] * terms[static_cast<std::size_t>(i)];
+  for (int part = 0; part < part_count(options_.body); ++part)
+    sum += weighted_part(options_, part, pose, height_px);
   return options_.weight * sum;
+}
+
+float AnatomicalPrior::cost(const Joints3& pose, const FrameGeometry& g) const {
+  FlipMask mask = 0;
+  if (!tables_.lookup(pose, mask)) {
+    if (tables_.holds(g)) return direct(pose, g.height_px);  // not a pose of this frame
+    tables_.fill(g, [&](int part, const Joints3& p) {
+      return weighted_part(options_, part, p, g.height_px);
+    });
+    if (!tables_.lookup(pose, mask)) return direct(pose, g.height_px);
+  }
+  return options_.weight * tables_.sum(mask);
 }
 
 }  // namespace mocap

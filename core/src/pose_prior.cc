@@ -194,87 +194,36 @@ float PosePrior::cost(const Joints3& pose, BodyKind body) const {
   return sum;
 }
 
-PosePriorCost::PosePriorCost(const PosePrior& prior, BodyKind body, float weight)
-    : prior_(&prior), body_(body), weight_(weight) {
-  for (int t = 0; t < kPriorTerms; ++t) {
-    const std::uint16_t links = prior_term_links(t);
-    int n = 0;
-    for (int l = 0; l < kMaxLinks; ++l)
-      if (links >> l & 1U) term_links_[static_cast<std::size_t>(t)][static_cast<std::size_t>(n++)] =
-          static_cast<std::int8_t>(l);
-    term_link_count_[static_cast<std::size_t>(t)] = n;
-  }
-}
-
-void PosePriorCost::build_tables(const FrameGeometry& g) const {
-  table_geometry_ = g;
-  built_ = true;
-  const int terms = link_count(body_);
-  for (int t = 0; t < terms; ++t) {
-    const auto& links = term_links_[static_cast<std::size_t>(t)];
-    const int n = term_link_count_[static_cast<std::size_t>(t)];
-    for (int s = 0; s < 1 << n; ++s) {
-      FlipMask mask = 0;
-      for (int i = 0; i < n; ++i)
-        if (s >> i & 1) mask = static_cast<FlipMask>(mask | 1U << links[static_cast<std::size_t>(i)]);
-      Vec3 dir;
-      tables_[static_cast<std::size_t>(t)][static_cast<std::size_t>(s)] =
-          prior_term_direction(pose_from_mask(g, mask, body_), body_, t, dir)
-              ? prior_->term_cost(t, dir)
-              : PosePrior::kUnknownCost;
-    }
-  }
-}
-
-bool PosePriorCost::served_by_tables(const Joints3& pose, FlipMask& mask) const {
-  if (!built_) return false;
-  // pose == pose_from_mask(table_geometry_, mask) for the mask the pose shows, checked link by
-  // link with the same float operations as pose_from_mask (so the check is exact and cheap).
-  const FrameGeometry& g = table_geometry_;
-  if (pose[index(Joint::neck)] != Vec3(g.neck_px.x(), -g.neck_px.y(), 0.0f)) return false;
-  mask = 0;
-  const int links = link_count(body_);
-  for (int l = 0; l < links; ++l) {
-    const Vec3& parent = pose[index(kLinks[l].parent)];
-    const Vec3& child = pose[index(kLinks[l].child)];
-    const auto u = static_cast<std::size_t>(l);
-    const bool toward = child.z() > parent.z();
-    const float z = toward ? g.dz[u] : -g.dz[u];
-    if (child != parent + Vec3(g.d2[u].x(), g.d2[u].y(), z)) return false;
-    if (toward) mask = static_cast<FlipMask>(mask | 1U << l);
-  }
-  return true;
-}
-
 namespace {
-// Whether two frames give the same poses for every mask (what pose_from_mask reads).
-bool same_poses(const FrameGeometry& a, const FrameGeometry& b, BodyKind body) {
-  if (a.neck_px != b.neck_px) return false;
-  for (int l = 0; l < link_count(body); ++l)
-    if (a.d2[static_cast<std::size_t>(l)] != b.d2[static_cast<std::size_t>(l)] ||
-        a.dz[static_cast<std::size_t>(l)] != b.dz[static_cast<std::size_t>(l)])
-      return false;
-  return true;
+const std::array<std::uint16_t, kPriorTerms>& all_term_links() {
+  static const std::array<std::uint16_t, kPriorTerms> links = [] {
+    std::array<std::uint16_t, kPriorTerms> a{};
+    for (int t = 0; t < kPriorTerms; ++t) a[static_cast<std::size_t>(t)] = prior_term_links(t);
+    return a;
+  }();
+  return links;
 }
 }  // namespace
 
+PosePriorCost::PosePriorCost(const PosePrior& prior, BodyKind body, float weight)
+    : prior_(&prior),
+      body_(body),
+      weight_(weight),
+      tables_(std::span(all_term_links()).first(static_cast<std::size_t>(link_count(body))),
+              body) {}
+
 float PosePriorCost::cost(const Joints3& pose, const FrameGeometry& g) const {
   FlipMask mask = 0;
-  if (!served_by_tables(pose, mask)) {
-    if (built_ && same_poses(g, table_geometry_, body_)) return weight_ * prior_->cost(pose, body_);
-    build_tables(g);
-    if (!served_by_tables(pose, mask)) return weight_ * prior_->cost(pose, body_);
+  if (!tables_.lookup(pose, mask)) {
+    if (tables_.holds(g)) return weight_ * prior_->cost(pose, body_);  // not a pose of this frame
+    tables_.fill(g, [&](int term, const Joints3& p) {
+      Vec3 dir;
+      return prior_term_direction(p, body_, term, dir) ? prior_->term_cost(term, dir)
+                                                       : PosePrior::kUnknownCost;
+    });
+    if (!tables_.lookup(pose, mask)) return weight_ * prior_->cost(pose, body_);
   }
-  const int terms = link_count(body_);
-  float sum = 0;
-  for (int t = 0; t < terms; ++t) {
-    const auto& links = term_links_[static_cast<std::size_t>(t)];
-    const int n = term_link_count_[static_cast<std::size_t>(t)];
-    int s = 0;
-    for (int i = 0; i < n; ++i) s |= (mask >> links[static_cast<std::size_t>(i)] & 1) << i;
-    sum += tables_[static_cast<std::size_t>(t)][static_cast<std::size_t>(s)];
-  }
-  return weight_ * sum;
+  return weight_ * tables_.sum(mask);
 }
 
 std::vector<std::uint8_t> PosePrior::serialize() const {

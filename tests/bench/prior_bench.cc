@@ -93,13 +93,13 @@ void learned_new_frame(benchmark::State& state, mocap::BodyKind body) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
 
+// As the decoder calls it: candidates of one frame, served by the factored tables.
 void anatomy(benchmark::State& state, mocap::BodyKind body) {
   mocap::AnatomyOptions options;
   options.body = body;
   const mocap::AnatomicalPrior cost(options);
   const auto ps = poses();
-  mocap::FrameGeometry g;
-  g.height_px = 400;
+  const mocap::FrameGeometry g = frame();
   std::size_t i = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(cost.cost(ps[i], g));
@@ -116,5 +116,24 @@ BENCHMARK_CAPTURE(learned_new_frame, upper, mocap::BodyKind::upper);
 BENCHMARK_CAPTURE(learned_new_frame, full, mocap::BodyKind::full);
 BENCHMARK_CAPTURE(anatomy, upper, mocap::BodyKind::upper);
 BENCHMARK_CAPTURE(anatomy, full, mocap::BodyKind::full);
+
+// Filling a new frame's tables.
+void anatomy_new_frame(benchmark::State& state, mocap::BodyKind body) {
+  mocap::AnatomyOptions options;
+  options.body = body;
+  const mocap::AnatomicalPrior cost(options);
+  mocap::FrameGeometry g[2] = {frame(), frame()};
+  g[1].dz[0] += 1.0f;
+  const mocap::Joints3 p[2] = {mocap::pose_from_mask(g[0], 1, body),
+                               mocap::pose_from_mask(g[1], 1, body)};
+  int k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(cost.cost(p[k], g[k]));
+    k ^= 1;
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+BENCHMARK_CAPTURE(anatomy_new_frame, upper, mocap::BodyKind::upper);
+BENCHMARK_CAPTURE(anatomy_new_frame, full, mocap::BodyKind::full);
 
 }  // namespace

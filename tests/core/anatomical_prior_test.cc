@@ -128,5 +128,34 @@ TEST(AnatomicalPrior, CostIsTheWeightedSum) {
   EXPECT_NEAR(AnatomicalPrior(options).cost(pose, g), 2.0f * (0.5f * elbow + others), 1e-4f);
 }
 
+TEST(AnatomicalPrior, FactoredTablesGiveExactlyTheDirectCost) {
+  for (BodyKind body : {BodyKind::upper, BodyKind::full}) {
+    FrameGeometry g;
+    g.neck_px = {0, -100};  // the standing pose's neck
+    g.height_px = test::kTestHeightPx;
+    // Deep offsets, so that many sign combinations break some normal range.
+    const Joints3 base = test::standing_pose();
+    for (int l = 0; l < link_count(body); ++l) {
+      const Vector3f d = base[index(kLinks[l].child)] - base[index(kLinks[l].parent)];
+      g.d2[l] = 0.6f * d.head<2>();
+      g.dz[l] = g.dz_seen[l] = 0.8f * d.norm();
+    }
+    AnatomyOptions options;
+    options.body = body;
+    options.weight = 1.5f;
+    options.term_weight[static_cast<std::size_t>(AnatomyTerm::collision)] = 0.7f;
+    const AnatomicalPrior prior(options);
+    float largest = 0;
+    for (int pass = 0; pass < 2; ++pass)
+      for (unsigned m = 0; m < 1U << link_count(body); m += body == BodyKind::full ? 29 : 1) {
+        const Joints3 pose = pose_from_mask(g, static_cast<FlipMask>(m), body);
+        const float direct = prior.direct(pose, g.height_px);
+        ASSERT_EQ(prior.cost(pose, g), direct) << m;
+        largest = std::max(largest, direct);
+      }
+    EXPECT_GT(largest, 1.0f);  // the frame exercises the costs
+  }
+}
+
 }  // namespace
 }  // namespace mocap

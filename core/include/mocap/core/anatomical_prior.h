@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "mocap/core/body_model.h"
+#include "mocap/core/factored_cost.h"
 #include "mocap/core/flip_decoder.h"
 #include "mocap/core/frame_geometry.h"
 
@@ -37,14 +38,20 @@ struct AnatomyOptions {
 std::array<float, kAnatomyTermCount> anatomy_terms(const Joints3& pose, BodyKind body,
                                                    float height_px);
 
+// The weighted sum as a decoder cost. Each part of it (a joint, a pair of capsules) reads the
+// signs of at most 7 links, so the candidates of a frame are served from per-frame tables
+// (factored_cost.h), bit for bit the direct sum. Not thread safe; no allocation.
 class AnatomicalPrior final : public UnaryCost {
  public:
-  explicit AnatomicalPrior(const AnatomyOptions& options) : options_(options) {}
+  explicit AnatomicalPrior(const AnatomyOptions& options);
   float cost(const Joints3& pose, const FrameGeometry& g) const override;
+  // The same, evaluated directly (no tables).
+  float direct(const Joints3& pose, float height_px) const;
   const AnatomyOptions& options() const { return options_; }
 
  private:
   AnatomyOptions options_;
+  mutable FactoredTables tables_;
 };
 
 }  // namespace mocap

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "mocap/core/body_model.h"
+#include "mocap/core/factored_cost.h"
 #include "mocap/core/flip_decoder.h"
 #include "mocap/core/frame_geometry.h"
 #include "mocap/core/result.h"
@@ -90,33 +91,21 @@ class PosePrior {
 };
 
 // The prior as a decoder cost: weight x PosePrior::cost for the given body. Not owning.
-//
-// Factored evaluation. Each term reads only the signs of prior_term_links(term) (at most 5
-// links), so for the candidates of one frame the cost is a sum of per-term tables over those
-// signs. On the first candidate of a new frame the tables are filled (about 140 term
-// evaluations for the upper body, 270 for the full body); every candidate then costs a mask
-// read-back and one look-up per term. A pose is served from the tables only if it is exactly
-// pose_from_mask(g, mask) of the frame the tables were built for; any other pose is evaluated
-// directly, so the result always equals PosePrior::cost. Not thread safe (the tables are
-// mutable state); fixed memory, no allocation.
+// Factored evaluation (factored_cost.h): each term reads the signs of prior_term_links(term)
+// only (at most 5 links), so a frame's first candidate fills a table per term (about 140 term
+// evaluations for the upper body, 270 for the full body) and every candidate then costs a check
+// that it is that frame's pose and one look-up per term; the result is bit for bit
+// PosePrior::cost, and any other pose is evaluated directly. Not thread safe; no allocation.
 class PosePriorCost final : public UnaryCost {
  public:
   PosePriorCost(const PosePrior& prior, BodyKind body, float weight = 1.0f);
   float cost(const Joints3& pose, const FrameGeometry& g) const override;
 
  private:
-  static constexpr int kMaxTermLinks = 5;
-  void build_tables(const FrameGeometry& g) const;
-  bool served_by_tables(const Joints3& pose, FlipMask& mask) const;
-
   const PosePrior* prior_;
   BodyKind body_;
   float weight_;
-  std::array<std::array<std::int8_t, kMaxTermLinks>, kPriorTerms> term_links_{};
-  std::array<int, kPriorTerms> term_link_count_{};
-  mutable bool built_ = false;
-  mutable FrameGeometry table_geometry_{};
-  mutable std::array<std::array<float, 1 << kMaxTermLinks>, kPriorTerms> tables_{};
+  mutable FactoredTables tables_;
 };
 
 struct PriorTrainOptions {
