@@ -31,7 +31,6 @@ add_test(NAME mocap_cli.install COMMAND ${CMAKE_COMMAND} --install ${CMAKE_BINAR
 add_test(NAME mocap_cli.installed_binary_runs COMMAND ${CMAKE_BINARY_DIR}/test-install/bin/mocap bench --repeats 1 --exhaustive-frames 2)
 set_tests_properties(mocap_cli.install PROPERTIES FIXTURES_SETUP installed)
 set_tests_properties(mocap_cli.installed_binary_runs PROPERTIES FIXTURES_REQUIRED installed PASS_REGULAR_EXPRESSION "allocations_per_frame")
-<<<<<<< HEAD
 # The pose priors from the command line: the shipped prior and the anatomical terms in mocap eval,
 # and training a prior from a fixture clip.
 add_test(NAME mocap_cli.eval_with_priors COMMAND mocap eval --bvh ${MOCAP_FIXTURES_DIR}/cmu_131_01_excerpt.bvh --body full --prior ${PROJECT_SOURCE_DIR}/data/prior/cmu_pose_prior.bin --anatomy --json --no-baselines)
@@ -40,7 +39,6 @@ add_test(NAME mocap_cli.prior_train_on_fixture COMMAND mocap prior-train --bvh $
 set_tests_properties(mocap_cli.prior_train_on_fixture PROPERTIES PASS_REGULAR_EXPRESSION "\"frames\"")
 add_test(NAME mocap_cli.eval_with_bad_prior_fails COMMAND mocap eval --bvh ${MOCAP_FIXTURES_DIR}/cmu_131_01_excerpt.bvh --prior ${MOCAP_FIXTURES_DIR}/SOURCE.md)
 set_tests_properties(mocap_cli.eval_with_bad_prior_fails PROPERTIES WILL_FAIL TRUE)
-=======
 
 # `mocap render` on the bundled CMU excerpt: a short video and its truth; and clear failures.
 add_test(NAME mocap_cli.render_fixture COMMAND mocap render --bvh ${MOCAP_FIXTURES_DIR}/cmu_05_02_excerpt.bvh
@@ -69,4 +67,3 @@ if(EXISTS ${MOCAP_SKIN_SAMPLES} AND MOCAP_PYTHON3)
            ${CMAKE_BINARY_DIR}/skin_palette.json ${PROJECT_SOURCE_DIR}/data/sim/skin_palette.json)
   set_tests_properties(sim_palette.matches_the_shipped_one PROPERTIES FIXTURES_REQUIRED palette)
 endif()
->>>>>>> main
