@@ -1,10 +1,14 @@
 // `mocap bench`: decode cost per frame, fast vs exhaustive, allocations per frame.
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "cli_support.h"
 #include "command.h"
+#include "mocap/core/anatomical_prior.h"
+#include "mocap/core/pose_prior.h"
 #include "mocap/eval/bench_run.h"
+#include "mocap/eval/prior_file.h"
 
 namespace mocap::cli {
 
@@ -13,12 +17,34 @@ struct BenchArgs {
   std::string bvh = default_clip(), cost = "velocity";
   eval::BenchOptions bo;
   bool json = false;
+  std::string prior_path;
+  bool anatomy = false;
+  PosePrior prior;
+  std::vector<std::unique_ptr<UnaryCost>> costs;
 };
 
 int run_bench_command(BenchArgs& a) {
   std::string text, error;
   if (!read_file(a.bvh, text, error)) return fail(error);
   a.bo.cost = *cost_from_name(a.cost);
+  if (!a.prior_path.empty()) {
+    auto prior = eval::load_pose_prior(a.prior_path);
+    if (!prior) return fail(prior.error());
+    a.prior = std::move(*prior);
+  }
+  for (BodyKind body : {BodyKind::upper, BodyKind::full}) {
+    auto& list = body == BodyKind::upper ? a.bo.unary_upper : a.bo.unary_full;
+    if (!a.prior_path.empty()) {
+      a.costs.push_back(std::make_unique<PosePriorCost>(a.prior, body));
+      list.push_back(a.costs.back().get());
+    }
+    if (a.anatomy) {
+      AnatomyOptions options;
+      options.body = body;
+      a.costs.push_back(std::make_unique<AnatomicalPrior>(options));
+      list.push_back(a.costs.back().get());
+    }
+  }
   auto result = eval::run_bench(text, a.bo);
   if (!result) return fail(a.bvh + ": " + result.error());
   print(*result, a.json);
@@ -40,6 +66,10 @@ Command add_bench_command(CLI::App& app) {
   bench->add_option("--exhaustive-frames", a->bo.exhaustive_frames,
                     "frames on which the exhaustive decoder is timed")
       ->check(CLI::Range(1, 1000000));
+  bench->add_option("--prior", a->prior_path,
+                    "learned pose prior file (e.g. data/prior/cmu_pose_prior.bin)")
+      ->check(CLI::ExistingFile);
+  bench->add_flag("--anatomy", a->anatomy, "add the anatomical priors");
   bench->add_flag("--no-evidence", [a](std::int64_t) { a->bo.evidence = false; },
                   "push no simulated occlusion cues");
   bench->add_flag("--clamp", [a](std::int64_t) { a->bo.continuous_depth = false; },

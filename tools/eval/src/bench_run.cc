@@ -24,7 +24,7 @@ struct Timed {
 // Decodes `frames` frames with the first pose known; the best time of `repeats` runs. Allocations are counted after a
 // warm-up of lag + 2 frames (the decoder allocates only in its constructor).
 Timed run(const Scene& scene, DecoderConfig config, std::size_t frames, int repeats,
-          const std::vector<ImageEvidence>& evidence) {
+          const std::vector<ImageEvidence>& evidence, const std::vector<const UnaryCost*>& unary) {
   Timed best;
   best.us_per_frame = 1e300;
   frames = std::min(frames, scene.observed.size());
@@ -32,6 +32,7 @@ Timed run(const Scene& scene, DecoderConfig config, std::size_t frames, int repe
     Timed t;
     t.masks.reserve(frames);
     FlipDecoder decoder(config);
+    for (const UnaryCost* u : unary) decoder.add_unary_cost(u);
     // Known lengths and first signs, as the box has them from its calibration pose.
     decoder.set_initial_pose(scene.truth.front());
     PoseEstimate e;
@@ -83,6 +84,8 @@ Result<nlohmann::json> run_bench(std::string_view bvh_text, const BenchOptions& 
     config.lag = options.lag;
     config.noise_px = static_cast<float>(options.noise_px);
     config.continuous_depth = options.continuous_depth;
+    const auto& unary = body == BodyKind::upper ? options.unary_upper : options.unary_full;
+    j["unary_costs"] = unary.size();
     const std::string name(body_name(body));
     // Occlusion cues as the tracker will give them (simulated from the truth), made before the
     // timing.
@@ -94,7 +97,7 @@ Result<nlohmann::json> run_bench(std::string_view bvh_text, const BenchOptions& 
       j["evidence_cues_per_frame_" + name] =
           static_cast<double>(sim.cues()) / static_cast<double>(std::max<std::int64_t>(sim.frames(), 1));
     }
-    const Timed fast = run(*scene, config, scene->observed.size(), options.repeats, evidence);
+    const Timed fast = run(*scene, config, scene->observed.size(), options.repeats, evidence, unary);
     j["frames_" + name] = scene->observed.size();
     j["decode_us_per_frame_" + name] = fast.us_per_frame;
     j["frames_per_second_" + name] = 1e6 / fast.us_per_frame;
@@ -102,9 +105,9 @@ Result<nlohmann::json> run_bench(std::string_view bvh_text, const BenchOptions& 
     allocations = std::max(allocations, fast.allocations_per_frame);
     // Fast and exhaustive on the same first frames.
     const auto n = static_cast<std::size_t>(options.exhaustive_frames);
-    const Timed fast_head = run(*scene, config, n, options.repeats, evidence);
+    const Timed fast_head = run(*scene, config, n, options.repeats, evidence, unary);
     config.decoder = DecoderKind::exhaustive;
-    const Timed exhaustive = run(*scene, config, n, 1, evidence);
+    const Timed exhaustive = run(*scene, config, n, 1, evidence, unary);
     j["exhaustive_frames_" + name] = std::min(n, scene->observed.size());
     j["fast_us_per_frame_on_exhaustive_frames_" + name] = fast_head.us_per_frame;
     j["exhaustive_us_per_frame_" + name] = exhaustive.us_per_frame;

@@ -267,7 +267,10 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
     DecoderStats batch_stats;
     const auto batch =
         decode(*scene, whole, init, evidence, options.unary_costs, batch_us, batch_stats);
-    b["batch"] = score_masks(*scene, online, body, [&](std::size_t i) { return batch[i].mask; });
+    // The batch decoder's own output (its depth model too, over a 32-frame window).
+    MetricsAccumulator whole_metrics(body, scene->mm_per_px);
+    for (std::size_t i = 0; i < batch.size(); ++i) whole_metrics.add(scene->truth[i], batch[i].joints);
+    b["batch"] = to_json(whole_metrics.summary(), body);
   }
   {
     CandidateGenerator generator(CandidateOptions{body, config.joint_limits, config.collisions});

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string_view>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -18,6 +19,8 @@ struct BenchOptions {
   int exhaustive_frames = 300;  // the exhaustive decoder is timed on the clip's first frames
   bool continuous_depth = true;  // the depth smoother on (the default decoder)
   bool evidence = true;          // simulated occlusion cues pushed with every frame
+  // Pose costs (priors) per body, added to both decoders; not owned.
+  std::vector<const UnaryCost*> unary_upper, unary_full;
 };
 
 // Per-frame decode cost for the upper and the full body, the fast and the exhaustive decoder on
