@@ -2,7 +2,9 @@
 file(GLOB MOCAP_EVAL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/eval/src/*.cc)
 add_library(mocap_eval STATIC ${MOCAP_EVAL_SOURCES})
 target_include_directories(mocap_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/eval/include)
-target_link_libraries(mocap_eval PUBLIC mocap_core nlohmann_json::nlohmann_json PRIVATE mocap_warnings)
+target_link_libraries(mocap_eval PUBLIC mocap_core nlohmann_json::nlohmann_json ${OpenCV_LIBS} PRIVATE mocap_warnings)
+target_compile_definitions(mocap_eval PRIVATE MOCAP_DEFAULT_SKIN_MODEL="${PROJECT_SOURCE_DIR}/data/skin/default.skin")
+install(FILES ${PROJECT_SOURCE_DIR}/data/skin/default.skin DESTINATION share/mocapbox/skin)
 
 file(GLOB MOCAP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mocap/*.cc)
 add_executable(mocap ${MOCAP_CLI_SOURCES})

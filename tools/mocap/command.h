@@ -14,5 +14,8 @@ struct Command {
 
 Command add_eval_command(CLI::App& app);
 Command add_bench_command(CLI::App& app);
+Command add_skin_train_command(CLI::App& app);
+Command add_skin_eval_command(CLI::App& app);
+Command add_track_eval_command(CLI::App& app);
 
 }  // namespace mocap::cli

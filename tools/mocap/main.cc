@@ -11,6 +11,9 @@ int main(int argc, char** argv) {
   const std::vector<mocap::cli::Command> commands = {
       mocap::cli::add_eval_command(app),
       mocap::cli::add_bench_command(app),
+      mocap::cli::add_skin_train_command(app),
+      mocap::cli::add_skin_eval_command(app),
+      mocap::cli::add_track_eval_command(app),
   };
   CLI11_PARSE(app, argc, argv);
   for (const auto& command : commands)

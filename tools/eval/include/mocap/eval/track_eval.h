@@ -1,0 +1,45 @@
+// `mocap track-eval`: a BVH clip filmed (drawn or rendered), tracked, smoothed and reconstructed;
+// 2D joint errors against the truth, the share of frames with every part found, the depth cues'
+// accuracy against the true depths, and end-to-end mpjpe_mm and flip_accuracy through the
+// decoder.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "mocap/core/body_model.h"
+#include "mocap/core/image_evidence.h"
+#include "mocap/core/result.h"
+#include "mocap/core/tracking/skin_model.h"
+#include "mocap/eval/drawn_dancer.h"
+#include "mocap/eval/eval_run.h"
+
+namespace mocap::eval {
+
+struct TrackEvalOptions {
+  std::string clip_name;
+  std::vector<std::pair<std::string, std::string>> map;
+  BodyKind body = BodyKind::upper;
+  InitMode init = InitMode::none;
+  int lag = 10;               // smoother and decoder
+  int max_frames = 0;         // 0: the whole clip
+  bool i420 = false;          // feed the tracker YUV420 instead of BGR
+  DancerLook look{};
+  std::string snapshot_path;  // PNG of one tracked frame (blobs, ellipses, stick figure)
+  int snapshot_frame = 0;
+  std::string trace_path;     // CSV per frame: part states and raw joint errors (diagnosis)
+};
+
+Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking::SkinModel& skin,
+                                      const TrackEvalOptions& options);
+
+// Whether a cue's order matches the true depths: the depth of each link at the cue's image point
+// (the nearest point of the link's 2D segment), from the true pose (camera frame, z toward the
+// camera).
+bool cue_matches_truth(const OcclusionCue& cue, const Joints3& truth);
+
+}  // namespace mocap::eval

@@ -1,0 +1,202 @@
+// `mocap track-eval`: film, track, smooth, reconstruct, score.
+#include "mocap/eval/track_eval.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+
+#include <opencv2/imgproc.hpp>
+
+#include "mocap/core/bvh.h"
+#include "mocap/core/flip_decoder.h"
+#include "mocap/core/scene.h"
+#include "mocap/core/skeleton_map.h"
+#include "mocap/core/tracking/tracker.h"
+#include "mocap/eval/metrics.h"
+#include "mocap/eval/track_snapshot.h"
+
+namespace mocap::eval {
+namespace {
+
+Eigen::Vector2f image_of(const Eigen::Vector3f& p) { return {p.x(), -p.y()}; }
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const auto i = static_cast<std::size_t>(std::clamp(q * static_cast<double>(v.size() - 1), 0.0,
+                                                      static_cast<double>(v.size() - 1)));
+  return v[i];
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? std::nan("") : s / static_cast<double>(v.size());
+}
+
+nlohmann::json error_json(const std::vector<std::vector<double>>& per_joint, BodyKind body) {
+  nlohmann::json j, joints;
+  std::vector<double> all;
+  for (int k = 0; k < joint_count(body); ++k) {
+    const auto& e = per_joint[static_cast<std::size_t>(k)];
+    all.insert(all.end(), e.begin(), e.end());
+    joints[std::string(joint_name(static_cast<Joint>(k)))] = {{"mean", mean(e)},
+                                                              {"p95", percentile(e, 0.95)}};
+  }
+  j["error_px_mean"] = mean(all);
+  j["error_px_p95"] = percentile(all, 0.95);
+  j["joints"] = joints;
+  return j;
+}
+
+}  // namespace
+
+bool cue_matches_truth(const OcclusionCue& cue, const Joints3& truth) {
+  const auto depth_at = [&](int l) {
+    const Eigen::Vector3f a = truth[static_cast<std::size_t>(index(kLinks[static_cast<std::size_t>(l)].parent))];
+    const Eigen::Vector3f b = truth[static_cast<std::size_t>(index(kLinks[static_cast<std::size_t>(l)].child))];
+    const Eigen::Vector2f a2 = image_of(a), d = image_of(b) - a2;
+    const float t = d.squaredNorm() > 1e-6f ? std::clamp((cue.at - a2).dot(d) / d.squaredNorm(), 0.0f, 1.0f) : 0.5f;
+    return a.z() + t * (b.z() - a.z());
+  };
+  return depth_at(cue.front) > depth_at(cue.back);
+}
+
+Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking::SkinModel& skin,
+                                      const TrackEvalOptions& options) {
+  auto clip = parse_bvh(bvh_text);
+  if (!clip) return Error{"BVH: " + clip.error()};
+  auto map = map_skeleton(*clip, BodyKind::full, options.map);
+  if (!map) return Error{"skeleton: " + map.error()};
+  SceneOptions so;
+  so.body = BodyKind::full;  // the whole dancer is filmed, whatever is tracked
+  so.noise_px = 0;
+  auto scene = make_scene(model_positions(*clip, *map), clip->frame_time, so);
+  if (!scene) return Error{"scene: " + scene.error()};
+  const BodyKind body = options.body;
+  std::size_t frames = scene->truth.size();
+  if (options.max_frames > 0) frames = std::min(frames, static_cast<std::size_t>(options.max_frames));
+
+  tracking::TrackerConfig tc;
+  tc.body = body;
+  auto tracker = tracking::Tracker::create(tc, skin);
+  if (!tracker) return Error{tracker.error()};
+  tracking::SmootherOptions smo;
+  smo.body = body;
+  smo.lag = options.lag;
+  tracking::FixedLagSmoother smoother(smo);
+  DecoderConfig dc;
+  dc.body = body;
+  dc.lag = options.lag;
+  dc.fps = static_cast<float>(scene->fps);
+  dc.noise_px = 2.0f;
+  FlipDecoder decoder(dc);
+  if (options.init == InitMode::truth) decoder.set_initial_pose(scene->truth.front());
+
+  cv::Mat background(tc.height, tc.width, CV_8UC3), bgr(tc.height, tc.width, CV_8UC3), yuv;
+  draw_background(background, options.look.seed);
+  const auto view_of = [&](const cv::Mat& m) {
+    if (!options.i420) return tracking::packed_view(tracking::PixelFormat::bgr, m.data, m.cols, m.rows, static_cast<int>(m.step));
+    cv::cvtColor(m, yuv, cv::COLOR_BGR2YUV_I420);
+    return tracking::i420_view(yuv.data, m.cols, m.rows);
+  };
+  if (auto s = (*tracker)->learn_background(view_of(background)); !s) return Error{s.error()};
+
+  std::vector<std::vector<double>> err_raw(kJointCount), err_smooth(kJointCount);
+  int found = 0, cues = 0, cues_right = 0, outliers = 0, predicted_joint_frames = 0;
+  double cue_conf_right = 0, cue_conf = 0;
+  double track_us = 0;
+  MetricsAccumulator metrics(body, scene->mm_per_px);
+  std::vector<tracking::TrackedFrame> raw(frames);
+  const auto score_smoothed = [&](const tracking::TrackedFrame& s) {
+    const auto i = static_cast<std::size_t>(s.frame);
+    outliers += s.outliers;
+    for (int k = 0; k < joint_count(body); ++k)
+      err_smooth[static_cast<std::size_t>(k)].push_back(
+          (s.joints.joints[static_cast<std::size_t>(k)] - image_of(scene->truth[i][static_cast<std::size_t>(k)])).norm());
+    PoseEstimate pose;
+    if (decoder.push(s.joints.joints, pose))
+      metrics.add(scene->truth[static_cast<std::size_t>(pose.frame)], pose.joints);
+  };
+  tracking::TrackedFrame smooth;
+  std::ofstream trace;
+  if (!options.trace_path.empty()) {
+    trace.open(options.trace_path);
+    trace << "frame";
+    for (int p = 0; p < tracking::kPartCount; ++p) trace << "," << tracking::part_name(static_cast<tracking::Part>(p));
+    for (int k = 0; k < joint_count(body); ++k) trace << "," << joint_name(static_cast<Joint>(k));
+    trace << ",cues\n";
+  }
+  for (std::size_t i = 0; i < frames; ++i) {
+    draw_frame(bgr, background, scene->truth[i], options.look, static_cast<int>(i));
+    const tracking::ImageView view = view_of(bgr);
+    const auto t0 = std::chrono::steady_clock::now();
+    if (auto s = (*tracker)->track(view, raw[i]); !s) return Error{s.error()};
+    track_us += std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    if (i == 0 && options.init == InitMode::truth) {
+      Joints2 truth2;
+      for (int k = 0; k < kJointCount; ++k)
+        truth2[static_cast<std::size_t>(k)] = image_of(scene->truth[0][static_cast<std::size_t>(k)]);
+      (*tracker)->calibrate(truth2);
+    }
+    if (!options.snapshot_path.empty() && static_cast<int>(i) == options.snapshot_frame)
+      if (auto s = write_track_snapshot(options.snapshot_path, bgr, **tracker, raw[i]); !s)
+        return Error{s.error()};
+    const tracking::TrackedFrame& r = raw[i];
+    found += r.all_parts_found;
+    for (int k = 0; k < joint_count(body); ++k) {
+      err_raw[static_cast<std::size_t>(k)].push_back(
+          (r.joints.joints[static_cast<std::size_t>(k)] - image_of(scene->truth[i][static_cast<std::size_t>(k)])).norm());
+      predicted_joint_frames += r.joints.flags[static_cast<std::size_t>(k)] != tracking::JointFlag::seen;
+    }
+    for (int c = 0; c < r.evidence.cue_count; ++c) {
+      const OcclusionCue& cue = r.evidence.cues[static_cast<std::size_t>(c)];
+      const bool right = cue_matches_truth(cue, scene->truth[i]);
+      ++cues;
+      cues_right += right;
+      cue_conf += cue.confidence;
+      cue_conf_right += right ? cue.confidence : 0.0;
+    }
+    if (trace.is_open()) {
+      trace << i;
+      for (int p = 0; p < tracking::kPartCount; ++p) {
+        const auto& ps = (*tracker)->parts().part(static_cast<tracking::Part>(p));
+        trace << "," << "FPL"[static_cast<int>(ps.status)] << (ps.merged ? "m" : "");
+      }
+      for (int k = 0; k < joint_count(body); ++k) trace << "," << err_raw[static_cast<std::size_t>(k)].back();
+      trace << "," << r.evidence.cue_count << "\n";
+    }
+    if (smoother.push(r, smooth)) score_smoothed(smooth);
+  }
+  while (smoother.flush(smooth)) score_smoothed(smooth);
+  PoseEstimate pose;
+  while (decoder.flush(pose)) metrics.add(scene->truth[static_cast<std::size_t>(pose.frame)], pose.joints);
+
+  nlohmann::json j = error_json(err_smooth, body);
+  j["raw"] = error_json(err_raw, body);
+  j["clip"] = options.clip_name;
+  j["body"] = std::string(body_name(body));
+  j["init"] = options.init == InitMode::truth ? "truth" : "none";
+  j["input"] = options.i420 ? "i420" : "bgr";
+  j["camera"] = "drawn_dancer";
+  j["frames"] = frames;
+  j["lag"] = options.lag;
+  j["found_fraction"] = static_cast<double>(found) / static_cast<double>(std::max<std::size_t>(frames, 1));
+  j["not_seen_joint_share"] = static_cast<double>(predicted_joint_frames) /
+                              static_cast<double>(std::max<std::size_t>(frames, 1) * static_cast<std::size_t>(joint_count(body)));
+  j["smoother_outliers"] = outliers;
+  j["track_us_per_frame"] = track_us / static_cast<double>(std::max<std::size_t>(frames, 1));
+  j["cues"] = {{"count", cues},
+               {"per_frame", static_cast<double>(cues) / static_cast<double>(std::max<std::size_t>(frames, 1))},
+               {"accuracy", cues ? static_cast<double>(cues_right) / cues : std::nan("")},
+               {"confidence_weighted_accuracy", cue_conf > 0 ? cue_conf_right / cue_conf : std::nan("")}};
+  const MetricsSummary m = metrics.summary();
+  j["mpjpe_mm"] = m.mpjpe_mm;
+  j["flip_accuracy"] = m.flip_accuracy;
+  j["without_evidence"] = to_json(m, body);
+  j["with_evidence"] = nullptr;  // the decoder has no evidence input yet (issue 3)
+  return j;
+}
+
+}  // namespace mocap::eval

@@ -1,0 +1,62 @@
+// `mocap track-eval`: film a BVH clip, track it, reconstruct it, and score every stage.
+#include <memory>
+#include <string>
+
+#include "cli_support.h"
+#include "command.h"
+#include "mocap/eval/skin_eval.h"
+#include "mocap/eval/track_eval.h"
+
+namespace mocap::cli {
+
+namespace {
+struct TrackEvalArgs {
+  std::string bvh, map_path, body = "upper", init = "none", skin_model = eval::default_skin_model_path();
+  std::string input = "bgr", skin_tone = "medium", costume = "red", light = "normal";
+  eval::TrackEvalOptions o;
+  bool json = false;
+};
+
+int run_track_eval_command(TrackEvalArgs& a) {
+  std::string text, error;
+  if (!read_file(a.bvh, text, error)) return fail(error);
+  if (!a.map_path.empty() && !read_map(a.map_path, a.o.map, error)) return fail(error);
+  auto skin = eval::load_skin_model(a.skin_model);
+  if (!skin) return fail(skin.error());
+  a.o.clip_name = a.bvh.substr(a.bvh.find_last_of('/') + 1);
+  a.o.body = *body_from_name(a.body);
+  a.o.init = a.init == "truth" ? eval::InitMode::truth : eval::InitMode::none;
+  a.o.i420 = a.input == "i420";
+  auto result = eval::run_track_eval(text, *skin, a.o);
+  if (!result) return fail(a.bvh + ": " + result.error());
+  print(*result, a.json);
+  return 0;
+}
+}  // namespace
+
+Command add_track_eval_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("track-eval", "Film a BVH clip, track the dancer, reconstruct, "
+                                               "and score: 2D joint error, parts found, depth "
+                                               "cues, mpjpe_mm, flip_accuracy");
+  auto a = std::make_shared<TrackEvalArgs>();
+  cmd->add_option("--bvh", a->bvh, "BVH file")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--map", a->map_path, "JSON object: model joint name -> BVH joint name")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--body", a->body, "upper | full")->check(CLI::IsMember({"upper", "full"}));
+  cmd->add_option("--init", a->init, "truth (first pose known: calibrates the tracker and the "
+                                     "decoder) | none")
+      ->check(CLI::IsMember({"truth", "none"}));
+  cmd->add_option("--lag", a->o.lag, "smoother and decoder lag, frames")->check(CLI::Range(0, 1000));
+  cmd->add_option("--frames", a->o.max_frames, "track only the first N frames (0: all)")
+      ->check(CLI::Range(0, 10000000));
+  cmd->add_option("--input", a->input, "pixel format fed to the tracker: bgr | i420")
+      ->check(CLI::IsMember({"bgr", "i420"}));
+  cmd->add_option("--skin-model", a->skin_model, "skin model file (default: the shipped one)");
+  cmd->add_option("--snapshot", a->o.snapshot_path, "write a PNG of one tracked frame");
+  cmd->add_option("--frame", a->o.snapshot_frame, "the frame for --snapshot")->check(CLI::Range(0, 10000000));
+  cmd->add_option("--trace", a->o.trace_path, "write a CSV per frame: part states, raw joint errors");
+  cmd->add_flag("--json", a->json, "print JSON");
+  return {cmd, [a] { return run_track_eval_command(*a); }};
+}
+
+}  // namespace mocap::cli
