@@ -27,3 +27,6 @@ add_test(NAME mocap_cli.install COMMAND ${CMAKE_COMMAND} --install ${CMAKE_BINAR
 add_test(NAME mocap_cli.installed_binary_runs COMMAND ${CMAKE_BINARY_DIR}/test-install/bin/mocap bench --repeats 1 --exhaustive-frames 2)
 set_tests_properties(mocap_cli.install PROPERTIES FIXTURES_SETUP installed)
 set_tests_properties(mocap_cli.installed_binary_runs PROPERTIES FIXTURES_REQUIRED installed PASS_REGULAR_EXPRESSION "allocations_per_frame")
+
+# The tracker (paper §3) on drawn frames; mocap_eval brings the drawing and the allocation counter.
+mocap_test_suite(mocap_tracking_tests tracking mocap_eval)

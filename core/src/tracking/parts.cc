@@ -221,9 +221,17 @@ void PartTracker::find_lost_skin(const BlobLabeller& skin, const std::array<bool
   const Eigen::Vector2f waist = has_seen_[static_cast<std::size_t>(index(Part::belt))]
                                     ? ellipse_of(seen_[static_cast<std::size_t>(index(Part::belt))]).centre
                                     : belt.ellipse.centre;
+  // Lost parts, and predicted ones not matched this frame (a part that reappears away from its
+  // prediction is taken back by where it is on the body).
   const auto lost = [&](Part p) {
-    return parts_[static_cast<std::size_t>(index(p))].status == PartStatus::lost &&
+    return parts_[static_cast<std::size_t>(index(p))].status != PartStatus::found &&
            !has_seen_[static_cast<std::size_t>(index(p))];
+  };
+  const auto plausible = [&](Part p, int b) {
+    const PartState& s = parts_[static_cast<std::size_t>(index(p))];
+    const float area = static_cast<float>(4 * skin.blob(b).moments.n);
+    if (s.status == PartStatus::lost || s.area_ref <= 0) return true;
+    return area > 0.5f * s.area_ref && area < 1.8f * s.area_ref;
   };
   const auto take = [&](Part p, int b) {
     seen_[static_cast<std::size_t>(index(p))] = skin.blob(b).moments;
@@ -269,6 +277,8 @@ void PartTracker::find_lost_skin(const BlobLabeller& skin, const std::array<bool
       else if (c[1] < 0) c[1] = b;
     }
     if (c[0] < 0) return;
+    if (need_l && !plausible(left, c[0]) && !need_r) return;
+    if (need_r && !plausible(right, c[0]) && !need_l) return;
     if (need_l && need_r) {
       if (c[1] < 0) {
         // One candidate: the side of the body it is on.
@@ -293,11 +303,16 @@ void PartTracker::finish(Part p, const Moments* m, bool merged) {
   s.merged = merged;
   if (m != nullptr && m->n > 0) {
     const Ellipse e = ellipse_of(*m);
-    // A merged part's centre is pulled by the split: trust its motion less.
-    const float gain = merged ? 0.2f : 0.5f;
+    // A merged part's centre is pulled by the split, a sliver's (a part mostly hidden) by what
+    // hides it: trust their motion less or not at all.
+    const bool sliver = s.area_ref > 0 && e.area_px < 0.35f * s.area_ref;
+    const float gain = sliver ? 0.0f : merged ? 0.2f : 0.5f;
     s.velocity = s.status == PartStatus::lost
                      ? Eigen::Vector2f::Zero()
                      : Eigen::Vector2f((1 - gain) * s.velocity + gain * (e.centre - s.ellipse.centre));
+    if (sliver) s.velocity *= 0.5f;
+    const float speed = s.velocity.norm();
+    if (speed > options_.max_speed_px) s.velocity *= options_.max_speed_px / speed;
     s.area_seen = e.area_px;
     if (!merged && (s.area_ref <= 0 || (e.area_px > 0.6f * s.area_ref && e.area_px < 1.6f * s.area_ref))) {
       const bool first = s.area_ref <= 0;
@@ -317,7 +332,7 @@ void PartTracker::finish(Part p, const Moments* m, bool merged) {
   if (s.status == PartStatus::lost) return;
   ++s.missing;
   s.ellipse.centre += s.velocity;
-  s.velocity *= 0.7f;
+  s.velocity *= 0.5f;  // a hidden part drifts at most about one frame's motion
   s.confidence *= 0.75f;
   s.status = PartStatus::predicted;
   const bool body_part = p == Part::head || p == Part::belt;
@@ -374,8 +389,18 @@ void PartTracker::add_cues(const std::array<Eigen::Vector2f, 4>* torso_quad,
     const float ra = ratio(a), rb = ratio(b);
     if (std::abs(ra - rb) < 0.1f) continue;
     const Eigen::Vector2f at = 0.5f * (part(a).ellipse.centre + part(b).ellipse.centre);
-    if (ra > rb) cue(a, b, at, 0.5f + std::abs(ra - rb));
-    else cue(b, a, at, 0.5f + std::abs(ra - rb));
+    // Skin on skin: the split follows the predictions, so the areas say little; weak cue.
+    const float conf = std::min(0.7f, 0.5f + 0.5f * std::abs(ra - rb));
+    if (ra > rb) cue(a, b, at, conf);
+    else cue(b, a, at, conf);
+  }
+  // A hand that vanished where the face is went behind the head.
+  const PartState& face = part(Part::head);
+  for (Part h : {Part::left_hand, Part::right_hand}) {
+    const PartState& s = part(h);
+    if (s.status != PartStatus::predicted || face.status != PartStatus::found) continue;
+    if (mahalanobis2(s.ellipse.centre - face.ellipse.centre, shape(face)) < 4.0f)
+      cue(Part::head, h, s.ellipse.centre, 0.75f);
   }
   // Hands against the torso: over the belt or the costume.
   const PartState& belt = part(Part::belt);

@@ -65,7 +65,8 @@ void draw_dancer(cv::Mat& img, const Joints3& p, const DancerLook& look) {
                     lh = at(p, J::left_hip), rh = at(p, J::right_hip), waist = at(p, J::waist),
                     neck = at(p, J::neck), head = at(p, J::head);
   enum { kTorso, kHead, kLUpper, kRUpper, kLFore, kRFore, kLLeg, kRLeg };
-  std::array<Piece, 8> pieces{{{0.5f * (depth(p, J::neck) + depth(p, J::waist)), kTorso},
+  // The torso (with its belt) wins ties with the legs: the belt is worn over the dress.
+  std::array<Piece, 8> pieces{{{0.5f * (depth(p, J::neck) + depth(p, J::waist)) + 0.5f, kTorso},
                                {depth(p, J::head) + 1.0f, kHead},
                                {0.5f * (depth(p, J::left_shoulder) + depth(p, J::left_elbow)), kLUpper},
                                {0.5f * (depth(p, J::right_shoulder) + depth(p, J::right_elbow)), kRUpper},
@@ -73,7 +74,7 @@ void draw_dancer(cv::Mat& img, const Joints3& p, const DancerLook& look) {
                                {0.5f * (depth(p, J::right_elbow) + depth(p, J::right_wrist)), kRFore},
                                {0.5f * (depth(p, J::left_hip) + depth(p, J::left_ankle)), kLLeg},
                                {0.5f * (depth(p, J::right_hip) + depth(p, J::right_ankle)), kRLeg}}};
-  std::sort(pieces.begin(), pieces.end(), [](const Piece& a, const Piece& b) { return a.z < b.z; });
+  std::stable_sort(pieces.begin(), pieces.end(), [](const Piece& a, const Piece& b) { return a.z < b.z; });
   const auto arm_fore = [&](J e, J w) {
     const cv::Point2f a = at(p, e), b = at(p, w);
     cv::Point2f d = b - a;

@@ -46,6 +46,7 @@ struct PartOptions {
   int min_blob_cells = 12;       // smaller blobs are noise (a cell is 2x2 px)
   float motion_px = 14.0f;       // allowance beyond the predicted ellipse when matching
   float gate = 3.0f;             // match gate, Mahalanobis
+  float max_speed_px = 30.0f;    // a part's velocity is capped at this, px per frame
   int max_predicted_frames = 12; // then a hand or foot is lost
   int max_predicted_body_frames = 90;  // the face and belt rarely vanish for long: hold them
   float head_max_aspect = 3.5f;  // major/minor spread ratio of a face when found anew
