@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
       mocap::cli::add_skin_train_command(app),
       mocap::cli::add_skin_eval_command(app),
       mocap::cli::add_track_eval_command(app),
+      mocap::cli::add_render_command(app),
   };
   CLI11_PARSE(app, argc, argv);
   for (const auto& command : commands)

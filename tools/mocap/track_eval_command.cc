@@ -12,7 +12,7 @@ namespace mocap::cli {
 namespace {
 struct TrackEvalArgs {
   std::string bvh, map_path, body = "upper", init = "none", skin_model = eval::default_skin_model_path();
-  std::string input = "bgr", skin_tone = "medium", costume = "red", light = "normal";
+  std::string input = "bgr", camera = "sim";
   eval::TrackEvalOptions o;
   bool json = false;
 };
@@ -27,6 +27,7 @@ int run_track_eval_command(TrackEvalArgs& a) {
   a.o.body = *body_from_name(a.body);
   a.o.init = a.init == "truth" ? eval::InitMode::truth : eval::InitMode::none;
   a.o.i420 = a.input == "i420";
+  a.o.drawn = a.camera == "drawn";
   auto result = eval::run_track_eval(text, *skin, a.o);
   if (!result) return fail(a.bvh + ": " + result.error());
   print(*result, a.json);
@@ -51,6 +52,11 @@ Command add_track_eval_command(CLI::App& app) {
       ->check(CLI::Range(0, 10000000));
   cmd->add_option("--input", a->input, "pixel format fed to the tracker: bgr | i420")
       ->check(CLI::IsMember({"bgr", "i420"}));
+  cmd->add_option("--camera", a->camera, "sim (the simulated camera) | drawn (plain 2D stand-in)")
+      ->check(CLI::IsMember({"sim", "drawn"}));
+  cmd->add_option("--skin", a->o.skin_tone, "dancer's skin: light | medium | dark | palette index");
+  cmd->add_option("--costume", a->o.costume, "dress colour: magenta, maroon, red, green, blue, ...");
+  cmd->add_option("--light", a->o.light_level, "lighting level (1 = normal)")->check(CLI::Range(0.05, 4.0));
   cmd->add_option("--skin-model", a->skin_model, "skin model file (default: the shipped one)");
   cmd->add_option("--snapshot", a->o.snapshot_path, "write a PNG of one tracked frame");
   cmd->add_option("--frame", a->o.snapshot_frame, "the frame for --snapshot")->check(CLI::Range(0, 10000000));

@@ -263,8 +263,9 @@ void PartTracker::find_lost_skin(const BlobLabeller& skin, const std::array<bool
                                      : head.ellipse.centre;
   const bool full = options_.body == BodyKind::full;
   const float torso = have_belt ? std::max(waist.y() - head_c.y(), 40.0f) : 100.0f;
+  // Feet are skin too: never taken for hands, whichever body is tracked.
   const auto in_feet_zone = [&](const Ellipse& e) {
-    return full && have_belt && e.centre.y() > waist.y() + 0.8f * torso;
+    return have_belt && e.centre.y() > waist.y() + 0.8f * torso;
   };
   const auto pair_up = [&](Part left, Part right, bool feet) {
     const bool need_l = lost(left), need_r = lost(right);

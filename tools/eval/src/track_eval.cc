@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <optional>
 
 #include <opencv2/imgproc.hpp>
 
@@ -15,6 +16,8 @@
 #include "mocap/core/tracking/tracker.h"
 #include "mocap/eval/metrics.h"
 #include "mocap/eval/track_snapshot.h"
+#include "mocap/sim/pose_source.h"
+#include "mocap/sim/simulated_camera.h"
 
 namespace mocap::eval {
 namespace {
@@ -92,15 +95,43 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
   dc.fps = static_cast<float>(scene->fps);
   dc.noise_px = 2.0f;
   FlipDecoder decoder(dc);
-  if (options.init == InitMode::truth) decoder.set_initial_pose(scene->truth.front());
 
   cv::Mat background(tc.height, tc.width, CV_8UC3), bgr(tc.height, tc.width, CV_8UC3), yuv;
-  draw_background(background, options.look.seed);
   const auto view_of = [&](const cv::Mat& m) {
     if (!options.i420) return tracking::packed_view(tracking::PixelFormat::bgr, m.data, m.cols, m.rows, static_cast<int>(m.step));
     cv::cvtColor(m, yuv, cv::COLOR_BGR2YUV_I420);
     return tracking::i420_view(yuv.data, m.cols, m.rows);
   };
+  // The simulated camera films the clip; an empty hall first (the dancer off stage) for the
+  // background, as the box would take it before RECORD.
+  sim::CameraOptions co;
+  const sim::ClipPoses poses(std::vector<Joints3>(scene->truth.begin(), scene->truth.begin() + static_cast<std::ptrdiff_t>(frames)), scene->fps);
+  Joints3 off_stage = sim::zero_joints();
+  for (auto& p : off_stage) p = Eigen::Vector3f(-1e5f, 0, 0);
+  const sim::StillPose empty(off_stage, 1.0);
+  std::optional<sim::SimulatedCamera> camera, empty_camera;
+  if (!options.drawn) {
+    co.fps = scene->fps;
+    auto tone = sim::skin_tone(options.skin_tone);
+    if (!tone) return Error{tone.error()};
+    auto dress = sim::costume_colour(options.costume);
+    if (!dress) return Error{dress.error()};
+    co.look.skin = *tone;
+    co.look.costume = *dress;
+    co.look.light_level = options.light_level;
+    auto cam = sim::SimulatedCamera::create(co, poses);
+    if (!cam) return Error{"camera: " + cam.error()};
+    camera.emplace(std::move(*cam));
+    auto cam0 = sim::SimulatedCamera::create(co, empty);
+    if (!cam0) return Error{"camera: " + cam0.error()};
+    empty_camera.emplace(std::move(*cam0));
+    sim::FrameTruth t0 = empty_camera->allocate_truth();
+    if (auto s = empty_camera->capture(background, t0); !s) return Error{s.error()};
+  } else {
+    draw_background(background, options.look.seed);
+  }
+  sim::FrameTruth truth_frame = camera ? camera->allocate_truth() : sim::FrameTruth{};
+  std::vector<Joints3> truth3(frames);
   if (auto s = (*tracker)->learn_background(view_of(background)); !s) return Error{s.error()};
 
   std::vector<std::vector<double>> err_raw(kJointCount), err_smooth(kJointCount);
@@ -114,10 +145,10 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
     outliers += s.outliers;
     for (int k = 0; k < joint_count(body); ++k)
       err_smooth[static_cast<std::size_t>(k)].push_back(
-          (s.joints.joints[static_cast<std::size_t>(k)] - image_of(scene->truth[i][static_cast<std::size_t>(k)])).norm());
+          (s.joints.joints[static_cast<std::size_t>(k)] - image_of(truth3[i][static_cast<std::size_t>(k)])).norm());
     PoseEstimate pose;
     if (decoder.push(s.joints.joints, pose))
-      metrics.add(scene->truth[static_cast<std::size_t>(pose.frame)], pose.joints);
+      metrics.add(truth3[static_cast<std::size_t>(pose.frame)], pose.joints);
   };
   tracking::TrackedFrame smooth;
   std::ofstream trace;
@@ -129,15 +160,26 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
     trace << ",cues\n";
   }
   for (std::size_t i = 0; i < frames; ++i) {
-    draw_frame(bgr, background, scene->truth[i], options.look, static_cast<int>(i));
+    if (camera) {
+      if (camera->finished()) {
+        frames = i;
+        break;
+      }
+      if (auto s = camera->capture(bgr, truth_frame); !s) return Error{"camera: " + s.error()};
+      truth3[i] = truth_frame.joints3;
+    } else {
+      draw_frame(bgr, background, scene->truth[i], options.look, static_cast<int>(i));
+      truth3[i] = scene->truth[i];
+    }
     const tracking::ImageView view = view_of(bgr);
     const auto t0 = std::chrono::steady_clock::now();
     if (auto s = (*tracker)->track(view, raw[i]); !s) return Error{s.error()};
     track_us += std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
     if (i == 0 && options.init == InitMode::truth) {
+      decoder.set_initial_pose(truth3[0]);
       Joints2 truth2;
       for (int k = 0; k < kJointCount; ++k)
-        truth2[static_cast<std::size_t>(k)] = image_of(scene->truth[0][static_cast<std::size_t>(k)]);
+        truth2[static_cast<std::size_t>(k)] = image_of(truth3[0][static_cast<std::size_t>(k)]);
       (*tracker)->calibrate(truth2);
     }
     if (!options.snapshot_path.empty() && static_cast<int>(i) == options.snapshot_frame)
@@ -147,12 +189,12 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
     found += r.all_parts_found;
     for (int k = 0; k < joint_count(body); ++k) {
       err_raw[static_cast<std::size_t>(k)].push_back(
-          (r.joints.joints[static_cast<std::size_t>(k)] - image_of(scene->truth[i][static_cast<std::size_t>(k)])).norm());
+          (r.joints.joints[static_cast<std::size_t>(k)] - image_of(truth3[i][static_cast<std::size_t>(k)])).norm());
       predicted_joint_frames += r.joints.flags[static_cast<std::size_t>(k)] != tracking::JointFlag::seen;
     }
     for (int c = 0; c < r.evidence.cue_count; ++c) {
       const OcclusionCue& cue = r.evidence.cues[static_cast<std::size_t>(c)];
-      const bool right = cue_matches_truth(cue, scene->truth[i]);
+      const bool right = cue_matches_truth(cue, truth3[i]);
       ++cues;
       cues_right += right;
       cue_conf += cue.confidence;
@@ -171,7 +213,7 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
   }
   while (smoother.flush(smooth)) score_smoothed(smooth);
   PoseEstimate pose;
-  while (decoder.flush(pose)) metrics.add(scene->truth[static_cast<std::size_t>(pose.frame)], pose.joints);
+  while (decoder.flush(pose)) metrics.add(truth3[static_cast<std::size_t>(pose.frame)], pose.joints);
 
   nlohmann::json j = error_json(err_smooth, body);
   j["raw"] = error_json(err_raw, body);
@@ -179,7 +221,12 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
   j["body"] = std::string(body_name(body));
   j["init"] = options.init == InitMode::truth ? "truth" : "none";
   j["input"] = options.i420 ? "i420" : "bgr";
-  j["camera"] = "drawn_dancer";
+  j["camera"] = options.drawn ? "drawn" : "simulated";
+  if (!options.drawn) {
+    j["skin_tone"] = options.skin_tone;
+    j["costume"] = options.costume;
+    j["light_level"] = options.light_level;
+  }
   j["frames"] = frames;
   j["lag"] = options.lag;
   j["found_fraction"] = static_cast<double>(found) / static_cast<double>(std::max<std::size_t>(frames, 1));

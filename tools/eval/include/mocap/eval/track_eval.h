@@ -28,7 +28,11 @@ struct TrackEvalOptions {
   int lag = 10;               // smoother and decoder
   int max_frames = 0;         // 0: the whole clip
   bool i420 = false;          // feed the tracker YUV420 instead of BGR
-  DancerLook look{};
+  // The camera: the simulated camera (platform/sim) unless `drawn` (the plain 2D stand-in).
+  bool drawn = false;
+  std::string skin_tone = "medium", costume = "magenta";
+  float light_level = 1.0f;
+  DancerLook look{};  // the drawn stand-in's look
   std::string snapshot_path;  // PNG of one tracked frame (blobs, ellipses, stick figure)
   int snapshot_frame = 0;
   std::string trace_path;     // CSV per frame: part states and raw joint errors (diagnosis)
