@@ -5,6 +5,8 @@
 #include "cli_support.h"
 #include "command.h"
 #include "mocap/eval/bench_run.h"
+#include "mocap/eval/skin_eval.h"
+#include "mocap/eval/tracking_bench.h"
 
 namespace mocap::cli {
 
@@ -21,6 +23,11 @@ int run_bench_command(BenchArgs& a) {
   a.bo.cost = *cost_from_name(a.cost);
   auto result = eval::run_bench(text, a.bo);
   if (!result) return fail(a.bvh + ": " + result.error());
+  auto skin = eval::load_skin_model(eval::default_skin_model_path());
+  if (!skin) return fail(skin.error());
+  auto tracking = eval::run_tracking_bench(text, *skin, {90, a.bo.repeats, a.bo.lag});
+  if (!tracking) return fail(a.bvh + ": tracking: " + tracking.error());
+  result->update(*tracking);
   print(*result, a.json);
   return 0;
 }

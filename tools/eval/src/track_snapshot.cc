@@ -59,6 +59,8 @@ void draw_tracking(cv::Mat& img, const tracking::Tracker& tracker,
 Status write_track_snapshot(const std::string& path, const cv::Mat& bgr,
                             const tracking::Tracker& tracker, const tracking::TrackedFrame& frame) {
   cv::Mat img = bgr.clone();
+  // Posterized (4 bits per channel) so that the sensor noise does not bloat the PNG.
+  cv::bitwise_and(img, cv::Scalar(0xF0, 0xF0, 0xF0), img);
   draw_tracking(img, tracker, frame);
   if (!cv::imwrite(path, img, {cv::IMWRITE_PNG_COMPRESSION, 9}))
     return Error{"cannot write snapshot " + path};

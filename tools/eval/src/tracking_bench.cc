@@ -1,0 +1,160 @@
+// The tracking part of `mocap bench` (see tracking_bench.h).
+#include "mocap/eval/tracking_bench.h"
+
+#include <algorithm>
+#include <chrono>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+#include "mocap/core/bvh.h"
+#include "mocap/core/flip_decoder.h"
+#include "mocap/core/scene.h"
+#include "mocap/core/skeleton_map.h"
+#include "mocap/core/tracking/tracker.h"
+#include "mocap/eval/alloc_counter.h"
+#include "mocap/sim/pose_source.h"
+#include "mocap/sim/simulated_camera.h"
+
+namespace mocap::eval {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double us(Clock::duration d) { return std::chrono::duration<double, std::micro>(d).count(); }
+
+tracking::ImageView view(const cv::Mat& m, bool i420) {
+  return i420 ? tracking::i420_view(m.data, m.cols, m.rows * 2 / 3)
+              : tracking::packed_view(tracking::PixelFormat::bgr, m.data, m.cols, m.rows,
+                                      static_cast<int>(m.step));
+}
+
+}  // namespace
+
+Result<nlohmann::json> run_tracking_bench(std::string_view bvh_text, const tracking::SkinModel& skin,
+                                          const TrackingBenchOptions& options) {
+  auto clip = parse_bvh(bvh_text);
+  if (!clip) return Error{"BVH: " + clip.error()};
+  auto map = map_skeleton(*clip, BodyKind::full);
+  if (!map) return Error{"skeleton: " + map.error()};
+  SceneOptions so;
+  so.body = BodyKind::full;
+  so.noise_px = 0;
+  auto scene = make_scene(model_positions(*clip, *map), clip->frame_time, so);
+  if (!scene) return Error{"scene: " + scene.error()};
+  const auto n = std::min<std::size_t>(scene->truth.size(), static_cast<std::size_t>(std::max(options.frames, 1)));
+  const sim::ClipPoses poses(std::vector<Joints3>(scene->truth.begin(), scene->truth.begin() + static_cast<std::ptrdiff_t>(n)), scene->fps);
+  Joints3 off_stage = sim::zero_joints();
+  for (auto& p : off_stage) p = Eigen::Vector3f(-1e5f, 0, 0);
+  const sim::StillPose empty(off_stage, 1.0);
+  sim::CameraOptions co;
+  co.fps = scene->fps;
+  auto camera = sim::SimulatedCamera::create(co, poses);
+  auto empty_camera = sim::SimulatedCamera::create(co, empty);
+  if (!camera || !empty_camera) return Error{"camera: " + (camera ? empty_camera.error() : camera.error())};
+  sim::FrameTruth truth = camera->allocate_truth();
+  cv::Mat background = empty_camera->allocate_frame(), background_yuv;
+  if (auto s = empty_camera->capture(background, truth); !s) return Error{s.error()};
+  cv::cvtColor(background, background_yuv, cv::COLOR_BGR2YUV_I420);
+  std::vector<cv::Mat> bgr, yuv;
+  while (!camera->finished() && bgr.size() < n) {
+    cv::Mat m = camera->allocate_frame();
+    if (auto s = camera->capture(m, truth); !s) return Error{s.error()};
+    cv::Mat y;
+    cv::cvtColor(m, y, cv::COLOR_BGR2YUV_I420);
+    bgr.push_back(m);
+    yuv.push_back(y);
+  }
+  const double frames = static_cast<double>(bgr.size());
+
+  tracking::TrackerConfig tc;
+  tc.body = BodyKind::full;
+  double best_bgr = 1e300, best_yuv = 1e300, best_pipe = 1e300, best_smooth = 1e300;
+  double stage_masks = 1e300, stage_blobs = 1e300, stage_rest = 1e300;
+  std::int64_t allocations = 0, counted = 0;
+  for (int r = 0; r < options.repeats; ++r) {
+    for (bool i420 : {false, true}) {
+      auto t = tracking::Tracker::create(tc, skin);
+      if (!t) return Error{t.error()};
+      (void)(*t)->learn_background(view(i420 ? background_yuv : background, i420));
+      tracking::TrackedFrame out;
+      const auto& f = i420 ? yuv : bgr;
+      const auto start = Clock::now();
+      for (const cv::Mat& m : f) (void)(*t)->track(view(m, i420), out);
+      const double per = us(Clock::now() - start) / frames;
+      (i420 ? best_yuv : best_bgr) = std::min(i420 ? best_yuv : best_bgr, per);
+    }
+    // Stages one by one on the same frames (BGR).
+    {
+      const tracking::ColourLut lut(skin, tc.gold);
+      tracking::CellClassifier cells(tc.width, tc.height, lut, tc.background);
+      cells.learn_background(view(background, false));
+      tracking::CellMasks masks = tracking::make_cell_masks(tc.width, tc.height);
+      tracking::BlobLabeller skin_blobs(tc.max_runs, tc.max_blobs), gold_blobs(tc.max_runs, tc.max_blobs);
+      tracking::PartOptions po = tc.parts;
+      po.body = tc.body;
+      tracking::PartTracker parts(po);
+      tracking::JointEstimator joints(tc.body, tc.joints);
+      tracking::BodyJoints bj;
+      ImageEvidence evidence;
+      Clock::duration a{}, b{}, c{};
+      for (const cv::Mat& m : bgr) {
+        const auto t0 = Clock::now();
+        cells.classify(view(m, false), masks);
+        const auto t1 = Clock::now();
+        skin_blobs.label(masks.skin.data(), masks.width, masks.height, po.min_blob_cells);
+        gold_blobs.label(masks.gold.data(), masks.width, masks.height, po.min_blob_cells);
+        const auto t2 = Clock::now();
+        parts.update(skin_blobs, gold_blobs, joints.has_torso() ? &joints.torso_quad() : nullptr, evidence);
+        joints.estimate(parts, bj);
+        const auto t3 = Clock::now();
+        a += t1 - t0, b += t2 - t1, c += t3 - t2;
+      }
+      stage_masks = std::min(stage_masks, us(a) / frames);
+      stage_blobs = std::min(stage_blobs, us(b) / frames);
+      stage_rest = std::min(stage_rest, us(c) / frames);
+    }
+    // The pipeline: track, smooth, decode the full body; allocations after warm-up.
+    {
+      auto t = tracking::Tracker::create(tc, skin);
+      (void)(*t)->learn_background(view(background, false));
+      tracking::SmootherOptions smo;
+      smo.body = BodyKind::full;
+      smo.lag = options.lag;
+      tracking::FixedLagSmoother smoother(smo);
+      DecoderConfig dc;
+      dc.body = BodyKind::full;
+      dc.lag = options.lag;
+      dc.fps = static_cast<float>(scene->fps);
+      dc.noise_px = 2.0f;
+      FlipDecoder decoder(dc);
+      tracking::TrackedFrame raw, smooth;
+      PoseEstimate pose;
+      Clock::duration smoothing{};
+      const std::size_t warm = static_cast<std::size_t>(options.lag) + 2;
+      const auto start = Clock::now();
+      for (std::size_t i = 0; i < bgr.size(); ++i) {
+        const std::int64_t before = allocation_count();
+        (void)(*t)->track(view(bgr[i], false), raw);
+        const auto s0 = Clock::now();
+        const bool ready = smoother.push(raw, smooth);
+        smoothing += Clock::now() - s0;
+        if (ready) decoder.push(smooth.joints.joints, pose);
+        if (i >= warm) allocations += allocation_count() - before, ++counted;
+      }
+      best_pipe = std::min(best_pipe, us(Clock::now() - start) / frames);
+      best_smooth = std::min(best_smooth, us(smoothing) / frames);
+    }
+  }
+  nlohmann::json j;
+  j["tracking_frames"] = bgr.size();
+  j["tracking_us_per_frame"] = best_bgr;
+  j["tracking_i420_us_per_frame"] = best_yuv;
+  j["tracking_stage_us_per_frame"] = {{"cell_masks", stage_masks}, {"blobs", stage_blobs},
+                                      {"parts_and_joints", stage_rest}};
+  j["smoothing_us_per_frame"] = best_smooth;
+  j["pipeline_us_per_frame"] = best_pipe;
+  j["tracking_allocations_per_frame"] = counted ? static_cast<double>(allocations) / static_cast<double>(counted) : 0.0;
+  return j;
+}
+
+}  // namespace mocap::eval
