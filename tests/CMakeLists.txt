@@ -61,4 +61,4 @@ if(EXISTS ${MOCAP_SKIN_SAMPLES} AND MOCAP_PYTHON3)
 endif()
 
 # The tracker (paper §3) on drawn frames; mocap_eval brings the drawing and the allocation counter.
-mocap_test_suite(mocap_tracking_tests tracking mocap_eval)
+mocap_test_suite(mocap_tracking_tests tracking mocap_eval mocap_sim)

@@ -67,10 +67,28 @@ inline tracking::ImageView bgr_view(const cv::Mat& m) {
                                static_cast<int>(m.step));
 }
 
+// The joint offsets that fit the drawn dancer's proportions (its head joint is the face's
+// centre, its belt spans the hips), as calibrate() finds them on standing_pose().
+inline tracking::JointModel drawn_joint_model() {
+  tracking::JointModel m;
+  m.head = {0.0f, 0.0f};
+  m.neck = {0.0f, -0.72f};
+  m.shoulder_width = 1.0f;
+  m.shoulder_drop = 0.04f;
+  m.waist = {0.0f, 0.0f};
+  m.hip_width = 0.6f;
+  m.hip_drop = 0.12f;
+  m.elbow_along = 1.0f;
+  m.wrist_along = 0.15f;
+  m.ankle = {0.0f, -0.06f};
+  return m;
+}
+
 inline std::unique_ptr<tracking::Tracker> make_tracker(BodyKind body, const cv::Mat& background,
                                                        const tracking::SkinModel& skin) {
   tracking::TrackerConfig c;
   c.body = body;
+  c.joints = drawn_joint_model();
   auto t = tracking::Tracker::create(c, skin);
   EXPECT_TRUE(t.ok());
   auto tracker = std::move(t).value();

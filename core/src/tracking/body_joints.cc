@@ -111,7 +111,8 @@ void JointEstimator::estimate(const PartTracker& parts, BodyJoints& out) {
 }
 
 bool JointEstimator::calibrate(const PartTracker& parts, const Joints2& truth) {
-  if (!parts.all_found()) return false;
+  for (Part p : {Part::head, Part::left_hand, Part::right_hand, Part::belt})
+    if (parts.part(p).status != PartStatus::found) return false;
   Frame f;
   has_frame_ = false;
   if (!body_frame(parts, f)) return false;
@@ -147,9 +148,12 @@ bool JointEstimator::calibrate(const PartTracker& parts, const Joints2& truth) {
                           std::abs((T(Joint::right_hip) - o).dot(f.e_h))) / half;
     m.hip_drop = 0.5f * ((T(Joint::left_hip) - o).dot(f.e_v) + (T(Joint::right_hip) - o).dot(f.e_v)) /
                  f.unit;
-    const BodyOffset la = local(T(Joint::left_ankle) - parts.part(Part::left_foot).ellipse.centre);
-    const BodyOffset ra = local(T(Joint::right_ankle) - parts.part(Part::right_foot).ellipse.centre);
-    m.ankle = {0.5f * (la.h + ra.h), 0.5f * (la.v + ra.v)};
+    if (parts.part(Part::left_foot).status == PartStatus::found &&
+        parts.part(Part::right_foot).status == PartStatus::found) {
+      const BodyOffset la = local(T(Joint::left_ankle) - parts.part(Part::left_foot).ellipse.centre);
+      const BodyOffset ra = local(T(Joint::right_ankle) - parts.part(Part::right_foot).ellipse.centre);
+      m.ankle = {0.5f * (la.h + ra.h), 0.5f * (la.v + ra.v)};
+    }
   }
   model_ = m;
   return true;

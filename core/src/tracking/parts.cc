@@ -187,7 +187,10 @@ void PartTracker::match_skin(const BlobLabeller& skin) {
       has_seen_[k] = true;
       if (kept > 1)
         for (int j = 0; j < n; ++j)
-          if (j != i && keep[static_cast<std::size_t>(j)]) merged_with_[k] = static_cast<std::int8_t>(who[static_cast<std::size_t>(j)]);
+          if (j != i && keep[static_cast<std::size_t>(j)]) {
+            merged_with_[k] = static_cast<std::int8_t>(who[static_cast<std::size_t>(j)]);
+            split_blob_[k] = static_cast<std::int16_t>(b);
+          }
     }
   }
   // Pieces: an unclaimed blob within a seen part's own ellipse (a broken blob) re-joins it.
@@ -223,9 +226,13 @@ void PartTracker::find_lost_skin(const BlobLabeller& skin, const std::array<bool
                                     : belt.ellipse.centre;
   // Lost parts, and predicted ones not matched this frame (a part that reappears away from its
   // prediction is taken back by where it is on the body).
+  // Merged hands too: a hand whose prediction sat on another part while the hand itself moved
+  // away is taken back by the blob that is really it.
   const auto lost = [&](Part p) {
-    return parts_[static_cast<std::size_t>(index(p))].status != PartStatus::found &&
-           !has_seen_[static_cast<std::size_t>(index(p))];
+    const auto k = static_cast<std::size_t>(index(p));
+    const bool hand = p == Part::left_hand || p == Part::right_hand;
+    return (parts_[k].status != PartStatus::found && !has_seen_[k]) ||
+           (hand && merged_with_[k] >= 0);
   };
   const auto plausible = [&](Part p, int b) {
     const PartState& s = parts_[static_cast<std::size_t>(index(p))];
@@ -234,6 +241,12 @@ void PartTracker::find_lost_skin(const BlobLabeller& skin, const std::array<bool
     return area > 0.5f * s.area_ref && area < 1.8f * s.area_ref;
   };
   const auto take = [&](Part p, int b) {
+    const auto k = static_cast<std::size_t>(index(p));
+    if (merged_with_[k] >= 0) {  // undo the split: the other part gets the whole blob back
+      const auto q = static_cast<std::size_t>(merged_with_[k]);
+      seen_[q] = skin.blob(split_blob_[k]).moments;
+      merged_with_[q] = merged_with_[k] = -1;
+    }
     seen_[static_cast<std::size_t>(index(p))] = skin.blob(b).moments;
     has_seen_[static_cast<std::size_t>(index(p))] = true;
     used[static_cast<std::size_t>(b)] = true;
@@ -273,7 +286,12 @@ void PartTracker::find_lost_skin(const BlobLabeller& skin, const std::array<bool
     int c[2] = {-1, -1};
     for (int b = 0; b < nblobs; ++b) {
       if (used[static_cast<std::size_t>(b)] || skin.blob(b).moments.n < min_part) continue;
-      if (in_feet_zone(ellipse_of(skin.blob(b).moments)) != feet) continue;
+      const Ellipse e = ellipse_of(skin.blob(b).moments);
+      if (in_feet_zone(e) != feet) continue;
+      // A hand is within an arm's reach of the neck (about 1.3 face-to-belt lengths).
+      if (!feet && have_belt && torso_ref_ > 0 &&
+          (e.centre - (head_c + 0.3f * (waist - head_c))).norm() > 1.7f * torso_ref_)
+        continue;
       if (c[0] < 0) c[0] = b;
       else if (c[1] < 0) c[1] = b;
     }
@@ -350,6 +368,7 @@ void PartTracker::update(const BlobLabeller& skin, const BlobLabeller& gold,
   seen_.fill(Moments{});
   has_seen_.fill(false);
   merged_with_.fill(-1);
+  split_blob_.fill(-1);
   track_belt(gold);
   match_skin(skin);
   const int n = options_.body == BodyKind::full ? kPartCount : 4;

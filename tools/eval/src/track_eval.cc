@@ -233,6 +233,14 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
   j["not_seen_joint_share"] = static_cast<double>(predicted_joint_frames) /
                               static_cast<double>(std::max<std::size_t>(frames, 1) * static_cast<std::size_t>(joint_count(body)));
   j["smoother_outliers"] = outliers;
+  {
+    const tracking::JointModel& jm = (*tracker)->joint_estimator().model();
+    j["joint_model"] = {{"head", {jm.head.h, jm.head.v}}, {"neck", {jm.neck.h, jm.neck.v}},
+                        {"shoulder_width", jm.shoulder_width}, {"shoulder_drop", jm.shoulder_drop},
+                        {"waist", {jm.waist.h, jm.waist.v}}, {"hip_width", jm.hip_width},
+                        {"hip_drop", jm.hip_drop}, {"elbow_along", jm.elbow_along},
+                        {"wrist_along", jm.wrist_along}, {"ankle", {jm.ankle.h, jm.ankle.v}}};
+  }
   j["track_us_per_frame"] = track_us / static_cast<double>(std::max<std::size_t>(frames, 1));
   j["cues"] = {{"count", cues},
                {"per_frame", static_cast<double>(cues) / static_cast<double>(std::max<std::size_t>(frames, 1))},

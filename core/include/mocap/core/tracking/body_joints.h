@@ -27,19 +27,23 @@ struct BodyOffset {
   float h = 0, v = 0;
 };
 
+// Defaults: the mean of the offsets calibrated (JointEstimator::calibrate) on the first frames of
+// CMU 05_05 and 05_10 as the simulated camera films them (`mocap track-eval --init truth` reports
+// "joint_model"). The body's proportions are the renderer's (ANSUR II / Winter shares), so they
+// hold for a dancer of ordinary build; a real box calibrates on the dancer (--init truth).
 struct JointModel {
-  BodyOffset head{0.0f, 0.0f};        // from the face centre
-  BodyOffset neck{0.0f, -0.72f};      // from the belt centre
-  float shoulder_width = 1.0f;        // shoulder |h| = this x the belt's half length (paper: 1)
-  float shoulder_drop = 0.04f;        // shoulder v below the neck, units
-  BodyOffset waist{0.0f, 0.0f};       // from the belt centre
-  float hip_width = 0.6f;             // hip |h| = this x the belt's half length
-  float hip_drop = 0.12f;             // hip v below the belt, units
+  BodyOffset head{0.0f, -0.28f};      // from the face centre (the head joint is the top of the head)
+  BodyOffset neck{0.0f, -0.59f};      // from the belt centre
+  float shoulder_width = 2.3f;        // shoulder |h| = this x the belt's half length (paper: 1)
+  float shoulder_drop = -0.07f;       // shoulder v below the neck, units
+  BodyOffset waist{0.0f, -0.01f};     // from the belt centre
+  float hip_width = 1.1f;             // hip |h| = this x the belt's half length
+  float hip_drop = 0.22f;             // hip v below the belt, units
   // Along a forearm blob's axis from its centre, in half lengths (sqrt(3 major)): the elbow at
   // -elbow_along (the end nearer the shoulder), the wrist at +wrist_along.
-  float elbow_along = 1.0f;
-  float wrist_along = 0.15f;
-  BodyOffset ankle{0.0f, -0.06f};     // from the foot centre
+  float elbow_along = 1.13f;
+  float wrist_along = -0.02f;
+  BodyOffset ankle{0.0f, -0.09f};     // from the foot centre
 };
 
 struct BodyJoints {
@@ -55,7 +59,8 @@ class JointEstimator {
   // This frame's joints from the parts; joints whose parts are lost keep their last position.
   void estimate(const PartTracker& parts, BodyJoints& out);
   // Sets the model's offsets so that the current parts give `truth` exactly (as far as the model
-  // can express it). Returns false (and changes nothing) unless every part is seen.
+  // can express it). Returns false (and changes nothing) unless the face, both hands and the belt
+  // are seen; the ankle offset is fitted only when both feet are seen too.
   bool calibrate(const PartTracker& parts, const Joints2& truth);
   const JointModel& model() const { return model_; }
   // The torso outline of the last estimate: left shoulder, right shoulder, right hip, left hip.

@@ -78,6 +78,7 @@ class PartTracker {
   std::array<Moments, kPartCount> seen_{};
   std::array<bool, kPartCount> has_seen_{};
   std::array<std::int8_t, kPartCount> merged_with_{};
+  std::array<std::int16_t, kPartCount> split_blob_{};  // the shared blob a merged part came from
   float torso_ref_ = 0;  // usual face-to-belt distance, px
 };
 

@@ -1,0 +1,75 @@
+// The tracker on the simulated camera's frames (platform/sim: shaded solids, z-buffer, sensor
+// noise, blur and drift) of a real CMU dance excerpt, with the default joint offsets and no known
+// first pose: the joints land near the truth and every part is found in most frames.
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "mocap/core/bvh.h"
+#include "mocap/core/scene.h"
+#include "mocap/core/skeleton_map.h"
+#include "mocap/sim/pose_source.h"
+#include "mocap/sim/simulated_camera.h"
+#include "tracking_fixtures.h"
+
+namespace mocap::tracking {
+namespace {
+
+TEST(Rendered, CmuDanceExcerptIsTrackedNearTheTruth) {
+  std::ifstream in(std::string(MOCAP_FIXTURES_DIR) + "/cmu_05_02_excerpt.bvh");
+  std::stringstream text;
+  text << in.rdbuf();
+  auto clip = parse_bvh(text.str());
+  ASSERT_TRUE(clip.ok()) << clip.error();
+  auto map = map_skeleton(*clip, BodyKind::full);
+  ASSERT_TRUE(map.ok());
+  SceneOptions so;
+  so.body = BodyKind::full;
+  so.noise_px = 0;
+  auto scene = make_scene(model_positions(*clip, *map), clip->frame_time, so);
+  ASSERT_TRUE(scene.ok()) << scene.error();
+  const sim::ClipPoses poses(scene->truth, scene->fps);
+  Joints3 off = sim::zero_joints();
+  for (auto& p : off) p = Eigen::Vector3f(-1e5f, 0, 0);
+  const sim::StillPose empty(off, 1.0);
+  sim::CameraOptions co;
+  co.fps = scene->fps;
+  auto camera = sim::SimulatedCamera::create(co, poses);
+  auto empty_camera = sim::SimulatedCamera::create(co, empty);
+  ASSERT_TRUE(camera.ok() && empty_camera.ok());
+  cv::Mat frame = camera->allocate_frame(), background = empty_camera->allocate_frame();
+  sim::FrameTruth truth = camera->allocate_truth();
+  ASSERT_TRUE(empty_camera->capture(background, truth).ok());
+  TrackerConfig config;  // default joint offsets
+  auto tracker = Tracker::create(config, test::shipped_skin_model());
+  ASSERT_TRUE(tracker.ok());
+  ASSERT_TRUE((*tracker)->learn_background(test::bgr_view(background)).ok());
+  std::vector<double> errors;
+  int frames = 0, found = 0;
+  TrackedFrame out;
+  while (!camera->finished() && frames < 90) {
+    ASSERT_TRUE(camera->capture(frame, truth).ok());
+    ASSERT_TRUE((*tracker)->track(test::bgr_view(frame), out).ok());
+    ++frames;
+    found += out.all_parts_found;
+    for (int k = 0; k < kUpperJointCount; ++k)
+      errors.push_back((out.joints.joints[static_cast<std::size_t>(k)] - truth.joints2[static_cast<std::size_t>(k)]).norm());
+  }
+  ASSERT_GT(frames, 30);
+  double mean = 0;
+  for (double e : errors) mean += e;
+  mean /= static_cast<double>(errors.size());
+  std::sort(errors.begin(), errors.end());
+  const double p95 = errors[errors.size() * 95 / 100];
+  EXPECT_LT(mean, 6.0);  // measured 3.7 px
+  EXPECT_LT(p95, 16.0);  // measured 10.4 px
+  EXPECT_GT(static_cast<double>(found) / frames, 0.8);
+  std::printf("rendered excerpt: %d frames, mean %.2f px, p95 %.2f px, all parts found %.2f\n", frames,
+              mean, p95, static_cast<double>(found) / frames);
+}
+
+}  // namespace
+}  // namespace mocap::tracking
