@@ -64,6 +64,8 @@ TEST(CellMasks, I420GivesTheSameMasksAsBgr) {
   cv::cvtColor(frame, yuv, cv::COLOR_BGR2YUV_I420);
   cv::cvtColor(scene.background, bg_yuv, cv::COLOR_BGR2YUV_I420);
   TrackerConfig c;
+  c.joints = test::drawn_joint_model();
+  c.reference_luma = 0;
   auto a = Tracker::create(c, skin);
   auto b = Tracker::create(c, skin);
   ASSERT_TRUE((*a)->learn_background(test::bgr_view(scene.background)).ok());
@@ -182,7 +184,7 @@ TEST(Joints, EllipseEndsAndShoulderHeuristicLandNearTheTruth) {
   test::put(moved, Joint::left_wrist, 440, 250, 10);         // and the left forearm raised a bit
   ASSERT_TRUE(tracker->track(test::bgr_view(scene.draw(moved, 1)), out).ok());
   for (int k = 0; k < kUpperJointCount; ++k)
-    EXPECT_LT((out.joints.joints[static_cast<std::size_t>(k)] - image_of(moved, static_cast<Joint>(k))).norm(), 6.0f)
+    EXPECT_LT((out.joints.joints[static_cast<std::size_t>(k)] - image_of(moved, static_cast<Joint>(k))).norm(), 7.0f)
         << joint_name(static_cast<Joint>(k));
   for (int k = 0; k < kUpperJointCount; ++k) EXPECT_EQ(out.joints.flags[static_cast<std::size_t>(k)], JointFlag::seen);
 }

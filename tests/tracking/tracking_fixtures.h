@@ -89,6 +89,7 @@ inline std::unique_ptr<tracking::Tracker> make_tracker(BodyKind body, const cv::
   tracking::TrackerConfig c;
   c.body = body;
   c.joints = drawn_joint_model();
+  c.reference_luma = 0;  // the drawn hall is not the simulated one
   auto t = tracking::Tracker::create(c, skin);
   EXPECT_TRUE(t.ok());
   auto tracker = std::move(t).value();

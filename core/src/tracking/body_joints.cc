@@ -45,6 +45,11 @@ bool JointEstimator::body_frame(const PartTracker& parts, Frame& f) const {
   f.e_v = -up / f.unit;
   f.e_h = Eigen::Vector2f(f.e_v.y(), -f.e_v.x());
   f.belt_half = belt.ellipse.half_length() * std::abs(belt.ellipse.axis.dot(f.e_h));
+  // A belt partly hidden (a hand across it, shade) is shorter than it is: use its usual width
+  // for the body's size then.
+  const bool whole = belt.status == PartStatus::found && !belt.merged &&
+                     belt.area_seen >= 0.8f * belt.area_ref;
+  if (!whole && belt_ratio_ > 0) f.belt_half = belt_ratio_ * f.unit;
   return true;
 }
 
@@ -54,6 +59,14 @@ void JointEstimator::estimate(const PartTracker& parts, BodyJoints& out) {
   out.flags.fill(JointFlag::lost);
   Frame f;
   if (!body_frame(parts, f)) return;
+  {
+    const PartState& b = parts.part(Part::belt);
+    if (b.status == PartStatus::found && b.area_seen >= 0.8f * b.area_ref &&
+        parts.part(Part::head).status == PartStatus::found) {
+      const float r = f.belt_half / f.unit;
+      belt_ratio_ = belt_ratio_ <= 0 ? r : 0.95f * belt_ratio_ + 0.05f * r;
+    }
+  }
   last_frame_ = f;
   has_frame_ = true;
   const PartState& belt = parts.part(Part::belt);

@@ -159,6 +159,17 @@ void CellClassifier::learn_background(const ImageView& view) {
       for (int k = 0; k < 3; ++k) bg[k] = static_cast<std::uint16_t>(bg[k] + (v[k] - bg[k]) / n);
     }
   background_frames_ = n;
+  background_is_yuv_ = !packed;
+}
+
+float CellClassifier::background_luma() const {
+  double sum = 0;
+  const std::size_t cells = background_.size() / 3;
+  for (std::size_t i = 0; i < cells; ++i) {
+    const std::uint16_t* bg = &background_[3 * i];
+    sum += background_is_yuv_ ? bg[0] : 0.299 * bg[0] + 0.587 * bg[1] + 0.114 * bg[2];
+  }
+  return cells ? static_cast<float>(sum / static_cast<double>(cells) / 16.0) : 0.0f;
 }
 
 }  // namespace mocap::tracking

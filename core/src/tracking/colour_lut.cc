@@ -10,8 +10,10 @@ std::uint8_t to_u8(float v) {
   return static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 255L));
 }
 
-std::uint8_t classify(std::uint8_t r, std::uint8_t g, std::uint8_t b, const SkinModel& skin,
-                      const GoldColour& gold) {
+std::uint8_t classify(std::uint8_t r0, std::uint8_t g0, std::uint8_t b0, const SkinModel& skin,
+                      const GoldColour& gold, float gain) {
+  const float k = 1.0f / gain;
+  const std::uint8_t r = to_u8(k * r0), g = to_u8(k * g0), b = to_u8(k * b0);
   if (is_gold(r, g, b, gold)) return kGold;
   return skin.is_skin(r, g, b) ? kSkin : kOther;
 }
@@ -32,12 +34,16 @@ bool is_gold(std::uint8_t r, std::uint8_t g, std::uint8_t b, const GoldColour& g
   return h >= gold.hue_min_deg && h <= gold.hue_max_deg;
 }
 
-ColourLut::ColourLut(const SkinModel& skin, const GoldColour& gold) {
+ColourLut::ColourLut(const SkinModel& skin, const GoldColour& gold, float gain) {
+  rebuild(skin, gold, gain);
+}
+
+void ColourLut::rebuild(const SkinModel& skin, const GoldColour& gold, float gain) {
   for (unsigned i = 0; i < rgb_.size(); ++i) {
     const auto r = static_cast<std::uint8_t>(((i >> 10) << 3) + 4);
     const auto g = static_cast<std::uint8_t>((((i >> 5) & 31u) << 3) + 4);
     const auto b = static_cast<std::uint8_t>(((i & 31u) << 3) + 4);
-    rgb_[i] = classify(r, g, b, skin, gold);
+    rgb_[i] = classify(r, g, b, skin, gold, gain);
   }
   // YUV cell centres back to RGB (BT.601 full range), then the same classes.
   for (unsigned i = 0; i < yuv_.size(); ++i) {
@@ -45,7 +51,7 @@ ColourLut::ColourLut(const SkinModel& skin, const GoldColour& gold) {
     const float u = static_cast<float>((((i >> 6) & 63u) << 2) + 2) - 128.0f;
     const float v = static_cast<float>(((i & 63u) << 2) + 2) - 128.0f;
     yuv_[i] = classify(to_u8(y + 1.402f * v), to_u8(y - 0.344136f * u - 0.714136f * v),
-                       to_u8(y + 1.772f * u), skin, gold);
+                       to_u8(y + 1.772f * u), skin, gold, gain);
   }
 }
 

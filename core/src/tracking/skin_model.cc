@@ -67,12 +67,17 @@ Result<SkinModel> SkinModel::train(const std::vector<SkinSample>& samples,
   std::vector<double> skin(kCells, 0.0), other(kCells, 0.0);
   double n_skin = 0, n_other = 0;
   std::vector<int> cell_of(samples.size());
+  const std::vector<float> unit_gain = {1.0f};
+  const std::vector<float>& gains = options.light_gains.empty() ? unit_gain : options.light_gains;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const SkinSample& s = samples[i];
-    const int c = cell(to_ycc(s.r, s.g, s.b));
-    cell_of[i] = c;
-    (s.skin ? skin : other)[static_cast<std::size_t>(c)] += 1.0;
-    (s.skin ? n_skin : n_other) += 1.0;
+    cell_of[i] = cell(to_ycc(s.r, s.g, s.b));
+    for (float g : gains) {
+      const auto scale = [g](std::uint8_t v) { return clamp_u8(g * static_cast<float>(v)); };
+      const int c = cell(to_ycc(scale(s.r), scale(s.g), scale(s.b)));
+      (s.skin ? skin : other)[static_cast<std::size_t>(c)] += 1.0;
+      (s.skin ? n_skin : n_other) += 1.0;
+    }
   }
   if (n_skin == 0) return Error{"skin model: no skin samples to train on"};
   if (n_other == 0) return Error{"skin model: no non-skin samples to train on"};

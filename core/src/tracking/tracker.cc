@@ -1,5 +1,6 @@
 #include "mocap/core/tracking/tracker.h"
 
+#include <algorithm>
 #include <string>
 
 namespace mocap::tracking {
@@ -13,6 +14,7 @@ PartOptions part_options(const TrackerConfig& c) {
 
 Tracker::Tracker(const TrackerConfig& config, const SkinModel& skin)
     : config_(config),
+      skin_(skin),
       lut_(skin, config.gold),
       classifier_(config.width, config.height, lut_, config.background),
       masks_(make_cell_masks(config.width, config.height)),
@@ -36,6 +38,10 @@ Result<std::unique_ptr<Tracker>> Tracker::create(const TrackerConfig& config,
 Status Tracker::learn_background(const ImageView& view) {
   if (auto s = check_view(view, config_.width, config_.height); !s) return s;
   classifier_.learn_background(view);
+  if (config_.reference_luma > 0) {
+    gain_ = std::clamp(classifier_.background_luma() / config_.reference_luma, 0.2f, 5.0f);
+    lut_.rebuild(skin_, config_.gold, gain_);
+  }
   return Ok{};
 }
 

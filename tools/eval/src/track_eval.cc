@@ -233,6 +233,7 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
   j["not_seen_joint_share"] = static_cast<double>(predicted_joint_frames) /
                               static_cast<double>(std::max<std::size_t>(frames, 1) * static_cast<std::size_t>(joint_count(body)));
   j["smoother_outliers"] = outliers;
+  j["exposure_gain"] = (*tracker)->exposure_gain();
   {
     const tracking::JointModel& jm = (*tracker)->joint_estimator().model();
     j["joint_model"] = {{"head", {jm.head.h, jm.head.v}}, {"neck", {jm.neck.h, jm.neck.v}},

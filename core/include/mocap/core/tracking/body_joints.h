@@ -80,6 +80,7 @@ class JointEstimator {
   Joints2 last_{};
   Frame last_frame_{};
   bool has_frame_ = false;
+  float belt_ratio_ = 0;  // usual belt half length / face-to-belt distance
   std::array<Eigen::Vector2f, 4> quad_{};
   bool has_torso_ = false;
 };

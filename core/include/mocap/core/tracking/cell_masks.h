@@ -37,10 +37,14 @@ class CellClassifier {
  public:
   // `width`, `height`: the frame size (even).
   CellClassifier(int width, int height, const ColourLut& lut, const BackgroundOptions& options);
+  CellClassifier(const CellClassifier&) = delete;
+  CellClassifier& operator=(const CellClassifier&) = delete;
 
   // Sets the background from an empty frame (averaged with earlier calls).
   void learn_background(const ImageView& view);
   bool has_background() const { return background_frames_ > 0; }
+  // Mean luma of the learned background (BT.601), 0..255.
+  float background_luma() const;
   // Classifies a checked frame (check_view) into masks, cleaned (open then close, 3x3), and
   // updates the background. Allocates nothing.
   void classify(const ImageView& view, CellMasks& out);
@@ -56,6 +60,7 @@ class CellClassifier {
   BackgroundOptions options_;
   std::vector<std::uint16_t> background_;  // per cell, 3 channels, 8.4 fixed point
   int background_frames_ = 0;
+  bool background_is_yuv_ = false;
   CellMasks raw_;
   std::vector<std::uint8_t> scratch_;
 };

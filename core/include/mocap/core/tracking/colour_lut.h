@@ -17,14 +17,17 @@ enum ColourClass : std::uint8_t { kOther = 0, kSkin = 1, kGold = 2 };
 struct GoldColour {
   float hue_min_deg = 32.0f;
   float hue_max_deg = 62.0f;
-  float min_saturation = 0.5f;
-  float min_value = 0.35f;
+  float min_saturation = 0.45f;
+  float min_value = 0.12f;  // low: the belt's shaded side in a dim hall is still gold
 };
 bool is_gold(std::uint8_t r, std::uint8_t g, std::uint8_t b, const GoldColour& gold);
 
 class ColourLut {
  public:
-  ColourLut(const SkinModel& skin, const GoldColour& gold);
+  // `gain`: the scene's brightness relative to the light the models describe; each colour is
+  // classified as it would look at gain 1 (colour / gain). Start-up cost only.
+  ColourLut(const SkinModel& skin, const GoldColour& gold, float gain = 1.0f);
+  void rebuild(const SkinModel& skin, const GoldColour& gold, float gain);
 
   std::uint8_t rgb(std::uint8_t r, std::uint8_t g, std::uint8_t b) const {
     return rgb_[(static_cast<unsigned>(r >> 3) << 10) | (static_cast<unsigned>(g >> 3) << 5) |

@@ -31,6 +31,11 @@ struct SkinTrainOptions {
   // Histogram smoothing (counts spread to the 8 chroma neighbours and the adjacent luma bands)
   // so that colours between training samples are judged by their neighbours.
   bool smooth = true;
+  // Lighting: every sample is also counted at these global gains (colour x gain, clamped), so a
+  // face in a dimmer or brighter hall than the training photos still falls on skin cells. A
+  // global gain scales Y and the chroma offsets alike, which a chrominance-only model cannot
+  // follow across its luma bands without seeing it.
+  std::vector<float> light_gains = {0.5f, 0.65f, 0.8f, 1.0f, 1.2f};
 };
 
 class SkinModel {

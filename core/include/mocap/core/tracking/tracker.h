@@ -33,6 +33,10 @@ struct TrackerConfig {
   BackgroundOptions background{};
   PartOptions parts{};  // parts.body is set from body
   JointModel joints{};
+  // Exposure: the hall's mean luma in the light the colour models were made for (the simulated
+  // hall at light level 1: 168, measured). learn_background() compares the empty hall with it
+  // and classifies colours as they would look in that light, a start-up cost only. 0: off.
+  float reference_luma = 168.4f;
   int max_runs = 20000;  // per mask; beyond it the labeller drops cells (and says so)
   int max_blobs = 64;
 };
@@ -53,6 +57,8 @@ class Tracker {
   bool calibrate(const Joints2& truth) { return joints_.calibrate(parts_, truth); }
 
   const TrackerConfig& config() const { return config_; }
+  // The hall's brightness relative to reference_luma, from the learned background (1 if none).
+  float exposure_gain() const { return gain_; }
   const CellMasks& masks() const { return masks_; }
   const CellClassifier& classifier() const { return classifier_; }
   const BlobLabeller& skin_blobs() const { return skin_blobs_; }
@@ -64,7 +70,9 @@ class Tracker {
   Tracker(const TrackerConfig& config, const SkinModel& skin);
 
   TrackerConfig config_;
+  SkinModel skin_;
   ColourLut lut_;
+  float gain_ = 1.0f;
   CellClassifier classifier_;
   CellMasks masks_;
   BlobLabeller skin_blobs_, gold_blobs_;
