@@ -62,3 +62,9 @@ endif()
 
 # The tracker (paper §3) on drawn frames; mocap_eval brings the drawing and the allocation counter.
 mocap_test_suite(mocap_tracking_tests tracking mocap_eval mocap_sim)
+add_test(NAME mocap_cli.skin_eval_scores COMMAND mocap skin-eval --csv ${CMAKE_CURRENT_SOURCE_DIR}/tracking/skin_samples.csv)
+set_tests_properties(mocap_cli.skin_eval_scores PROPERTIES PASS_REGULAR_EXPRESSION "\"f1\": 1.0")
+add_test(NAME mocap_cli.skin_eval_bad_model_fails COMMAND mocap skin-eval --csv ${CMAKE_CURRENT_SOURCE_DIR}/tracking/skin_samples.csv --model ${CMAKE_CURRENT_SOURCE_DIR}/tracking/skin_samples.csv)
+set_tests_properties(mocap_cli.skin_eval_bad_model_fails PROPERTIES PASS_REGULAR_EXPRESSION "not a mocap skin model")
+add_test(NAME mocap_cli.track_eval_on_fixture COMMAND mocap track-eval --bvh ${MOCAP_FIXTURES_DIR}/cmu_05_02_excerpt.bvh --frames 20 --json)
+set_tests_properties(mocap_cli.track_eval_on_fixture PROPERTIES PASS_REGULAR_EXPRESSION "\"error_px_mean\"")
