@@ -17,7 +17,9 @@ struct EvalArgs {
   eval::EvalOptions eo;
   bool json = false;
   std::string prior_path;
-  float prior_weight = 1.0f;
+  // Chosen on training clips only (docs/PRIOR.md: cmu_more split by subject, cross-fitted):
+  // flip accuracy rises from weight 1 to 8 and is flat beyond.
+  float prior_weight = 8.0f;
   PosePrior prior;
   std::unique_ptr<PosePriorCost> prior_cost;
   bool anatomy = false;
