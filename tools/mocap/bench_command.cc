@@ -9,6 +9,8 @@
 #include "mocap/core/pose_prior.h"
 #include "mocap/eval/bench_run.h"
 #include "mocap/eval/prior_file.h"
+#include "mocap/eval/skin_eval.h"
+#include "mocap/eval/tracking_bench.h"
 
 namespace mocap::cli {
 
@@ -35,7 +37,7 @@ int run_bench_command(BenchArgs& a) {
   for (BodyKind body : {BodyKind::upper, BodyKind::full}) {
     auto& list = body == BodyKind::upper ? a.bo.unary_upper : a.bo.unary_full;
     if (!a.prior_path.empty()) {
-      a.costs.push_back(std::make_unique<PosePriorCost>(a.prior, body));
+      a.costs.push_back(std::make_unique<PosePriorCost>(a.prior, body, 8.0f));  // eval's default
       list.push_back(a.costs.back().get());
     }
     if (a.anatomy) {
@@ -47,6 +49,11 @@ int run_bench_command(BenchArgs& a) {
   }
   auto result = eval::run_bench(text, a.bo);
   if (!result) return fail(a.bvh + ": " + result.error());
+  auto skin = eval::load_skin_model(eval::default_skin_model_path());
+  if (!skin) return fail(skin.error());
+  auto tracking = eval::run_tracking_bench(text, *skin, {90, a.bo.repeats, a.bo.lag});
+  if (!tracking) return fail(a.bvh + ": tracking: " + tracking.error());
+  result->update(*tracking);
   print(*result, a.json);
   return 0;
 }
