@@ -32,6 +32,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 
 add_subdirectory(core)
+add_subdirectory(platform)
+add_subdirectory(firmware)
 add_subdirectory(tools)
 
 if(MOCAP_BUILD_TESTS)

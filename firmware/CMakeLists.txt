@@ -1,0 +1,23 @@
+# firmware: the box. mocap_firmware (state machine, LEDs, config, takes, recovery, the frame
+# loop), mocap_firmware_sim (the simulated platform), and the mocapbox executable.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc videoio)
+file(GLOB MOCAP_FIRMWARE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
+list(FILTER MOCAP_FIRMWARE_SOURCES EXCLUDE REGEX "sim_box\\.cc$")
+add_library(mocap_firmware STATIC ${MOCAP_FIRMWARE_SOURCES})
+target_include_directories(mocap_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(mocap_firmware PUBLIC mocap_core mocap_platform nlohmann_json::nlohmann_json
+                      opencv_core PRIVATE opencv_imgproc opencv_videoio mocap_warnings)
+target_include_directories(mocap_firmware SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(mocap_firmware PRIVATE MOCAP_VERSION="${PROJECT_VERSION}")
+
+add_library(mocap_firmware_sim STATIC src/sim_box.cc)
+target_link_libraries(mocap_firmware_sim PUBLIC mocap_firmware mocap_sim_camera PRIVATE mocap_warnings)
+
+add_executable(mocapbox main.cc)
+target_link_libraries(mocapbox PRIVATE mocap_firmware_sim mocap_libcamera mocap_gpiod CLI11::CLI11
+                      mocap_warnings)
+
+# The package layout (issue 6 packages exactly this): the binary, the unit, the default config.
+install(TARGETS mocapbox RUNTIME DESTINATION bin)
+install(FILES mocapbox.service DESTINATION lib/systemd/system)
+install(FILES mocapbox.conf DESTINATION etc/mocapbox)

@@ -1,0 +1,125 @@
+// The box: the frame loop wiring a camera, buttons and LEDs, a joints source, the take pipeline
+// and the take writer, driven by the state machine. The same loop runs on the board (libcamera,
+// libgpiod, steady clock) and in simulation (sim camera and GPIO, simulated clock).
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mocap/firmware/config.h"
+#include "mocap/firmware/joints_source.h"
+#include "mocap/firmware/led_patterns.h"
+#include "mocap/firmware/state_machine.h"
+#include "mocap/firmware/take_pipeline.h"
+#include "mocap/firmware/take_writer.h"
+#include "mocap/platform/camera.h"
+#include "mocap/platform/clock.h"
+#include "mocap/platform/debounce.h"
+#include "mocap/platform/gpio.h"
+
+namespace mocap::firmware {
+
+struct BoxDevices {
+  platform::Camera* camera = nullptr;  // nullptr: no camera (the box shows FAULT)
+  std::string camera_error;            // why there is none
+  platform::Gpio* gpio = nullptr;
+  const platform::Clock* clock = nullptr;
+  JointsSource* joints = nullptr;
+};
+
+struct BoxHooks {
+  // Called every loop with the current time (simulated faults).
+  std::function<void(std::int64_t now_ns)> on_tick;
+  // True when the run should end (the end of a scenario); SIGTERM/SIGINT do the same.
+  std::function<bool(std::int64_t now_ns)> done;
+  // Simulation: the writer runs in lockstep with simulated time (see WriterOptions).
+  bool lockstep = false;
+  // Prints state changes and events ("[  12.345] state recording"). Default: stdout.
+  std::function<void(const char* line)> log;
+  // Frame-loop allocation checks: called after each processed frame.
+  std::function<void(std::int64_t frame_index)> after_frame;
+};
+
+struct BoxStats {
+  std::int64_t frames = 0;           // frames processed
+  std::int64_t dropped = 0;          // frames the camera dropped
+  std::int64_t takes = 0;
+  double frame_us_mean = 0;          // processing time per frame (joints source, decoder, writer)
+  double frame_us_max = 0;
+  std::int64_t writer_overruns = 0;
+};
+
+class Box {
+ public:
+  // Allocates everything the frame loop uses.
+  Box(const BoxConfig& config, BoxDevices devices, BoxHooks hooks);
+  ~Box();
+
+  // Runs until shutdown (hold RECORD), a signal, or hooks.done. Returns the exit status.
+  int run();
+  // Async-signal-safe: asks the loop to finish the take and stop.
+  static void request_stop();
+  BoxStats stats() const { return stats_; }
+  TakeWriter& writer() { return *writer_; }
+  BoxState state() const { return machine_.state(); }
+
+ private:
+  void log(const char* format, ...);
+  void set_state_logged();
+  void perform(Action a, std::int64_t t_ns, const char* reason);
+  void start_take(std::int64_t t_ns);
+  void stop_take(const char* reason);
+  void process(const platform::FrameView& frame);
+  void take_frame(const platform::FrameView& frame);
+  void emit_rows(int n);
+  void read_buttons(std::int64_t now);
+  void update_leds(std::int64_t now);
+
+  BoxConfig config_;
+  BoxDevices devices_;
+  BoxHooks hooks_;
+  BoxStateMachine machine_;
+  BoxState logged_state_ = BoxState::starting;
+  std::unique_ptr<TakePipeline> pipeline_;
+  std::unique_ptr<TakeWriter> writer_;
+  std::array<platform::Debouncer, platform::kButtonCount> debouncers_;
+  std::array<platform::ButtonEdge, 64> edges_{};
+  std::vector<Pose3Row> rows_;
+  std::vector<double> frame_t_;  // take frame times by frame % size, for the 3D rows
+  TrackedFrame tracked_{};
+  LedInputs leds_{};
+  std::array<bool, platform::kLedCount> led_state_{};
+  bool leds_set_ = false;
+
+  // The take in progress.
+  bool recording_ = false;
+  std::int64_t take_start_ns_ = 0;
+  std::int64_t take_frames_ = 0;
+  std::int64_t take_dropped_start_ = 0;
+  double last_flush_t_ = 0;
+  std::array<std::int64_t, 256> pending_marks_{};  // press times waiting for their frame
+  int pending_mark_count_ = 0;
+  std::int64_t marks_ = 0;
+  bool calibration_sent_ = false;
+  std::int64_t takes_closed_seen_ = 0;
+
+  std::int64_t start_ns_ = 0;
+  std::int64_t wall_start_ms_ = 0;  // system clock at start, for take names
+  std::int64_t last_frame_ns_ = 0;
+  std::int64_t last_found_ns_ = INT64_MIN / 2;
+  std::int64_t last_dropped_ = 0;
+  bool stalled_ = false;
+  BoxStats stats_{};
+  double frame_us_sum_ = 0;
+  std::string last_take_dir_;
+};
+
+// The take folder name for a start time (ms since the epoch, UTC): take-YYYYMMDD-HHMMSS.
+std::string take_folder_name(std::int64_t unix_ms);
+
+}  // namespace mocap::firmware

@@ -1,0 +1,34 @@
+// The calibration moment at the start of a take: the dancer stands facing the camera, arms out
+// to the sides, for about a second. Every link then lies in the image plane, so its 2D length is
+// its true length; the first frame's pose is known (all depths 0) for the decoder.
+#pragma once
+
+#include <array>
+#include <span>
+
+#include "mocap/core/body_model.h"
+#include "mocap/core/frame_geometry.h"
+
+namespace mocap::firmware {
+
+struct Calibration {
+  bool calibrated = false;
+  LinkLengths lengths{};    // px
+  Joints3 initial_pose{};   // the first frame: camera frame, px, z = 0, links at `lengths`
+  double metres_per_pixel = 0;
+  int pose_frames = 0;      // frames of the window that looked like the calibration pose
+  int window_frames = 0;
+};
+
+// Whether one frame's 2D joints look like the calibration pose: arms out to the sides (the
+// subject's left arm toward image right) and near horizontal, head above the neck, and for the
+// full body legs straight down.
+bool looks_like_calibration_pose(const Joints2& px, BodyKind body);
+
+// Decides from the take's first frames. Calibrated when the first frame and at least 60 % of the
+// window look like the pose and the dancer held still (every joint within 4 % of the body
+// height of its median). Lengths are the per-link medians over the pose frames, left and right
+// made equal; the scale makes the dancer `dancer_height_m` tall. Allocates nothing.
+Calibration calibrate(std::span<const Joints2> window, BodyKind body, double dancer_height_m);
+
+}  // namespace mocap::firmware

@@ -1,0 +1,76 @@
+// The box's configuration file (/etc/mocapbox/mocapbox.conf, JSON): every key has a default, bad
+// values are refused naming the key ("camera.fps: ..."), unknown keys are refused by name.
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "mocap/core/body_model.h"
+#include "mocap/core/flip_decoder.h"
+#include "mocap/core/result.h"
+
+namespace mocap::firmware {
+
+inline constexpr const char* kDefaultConfigPath = "/etc/mocapbox/mocapbox.conf";
+
+struct CameraConfig {
+  std::string id;  // libcamera id; "" = the first camera
+  int width = 640;
+  int height = 480;
+  int fps = 30;  // 30 or 60
+  int buffers = 6;
+  bool rotate_180 = false;
+  double stall_timeout_s = 0.5;  // no frame for this long: the camera is stalled (FAULT blinks)
+};
+
+struct GpioConfig {
+  std::string chip = "gpiochip0";
+  int record_line = 17;  // BCM numbers on a Pi's 40-pin header (gpiochip0 on a Pi 4)
+  int mark_line = 27;
+  int ready_led_line = 5;
+  int rec_led_line = 6;
+  int fault_led_line = 13;
+  bool buttons_active_low = true;
+  double debounce_ms = 30;
+  double hold_to_shutdown_s = 3.0;
+};
+
+struct DecoderOptions {
+  int lag = 10;
+  CostKind cost = CostKind::velocity;
+  double noise_px = 1.0;
+};
+
+struct CalibrationConfig {
+  bool enabled = true;
+  double seconds = 1.0;  // the calibration pose is looked for in the take's first `seconds`
+};
+
+struct TakeConfig {
+  bool review_video = true;       // MJPG .avi with the stick figure drawn
+  double flush_interval_s = 0.5;  // data reach the disk at least this often
+  double max_seconds = 4 * 3600;  // a take longer than this is stopped (disk and memory bounds)
+};
+
+struct BoxConfig {
+  std::string output_dir = "/var/lib/mocapbox/takes";
+  BodyKind body = BodyKind::full;
+  double dancer_height_m = 1.70;  // sets the scale (metres per pixel) at calibration
+  double metres_per_pixel = 0.00425;  // the scale of takes without calibration
+  std::string shutdown_command;   // run after a hold-to-shutdown, e.g. "sudo /sbin/poweroff"
+  CameraConfig camera;
+  GpioConfig gpio;
+  DecoderOptions decoder;
+  CalibrationConfig calibration;
+  TakeConfig take;
+};
+
+// Parses a config file's text; `source` names it in errors. Missing keys keep their defaults.
+Result<BoxConfig> parse_config(const std::string& text, const std::string& source);
+// Reads and parses the file.
+Result<BoxConfig> load_config(const std::string& path);
+// Every key with its value (what take.json records as "config").
+nlohmann::json config_to_json(const BoxConfig& config);
+
+}  // namespace mocap::firmware

@@ -1,0 +1,35 @@
+// `mocapbox --platform sim`: the whole box on the host, on a scenario (scenario.h). Builds the
+// simulated dancer, camera (with the scenario's camera faults) and buttons (the scenario's
+// presses), runs the box's frame loop in simulated time, and injects disk_full and kill.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "mocap/firmware/box.h"
+#include "mocap/firmware/config.h"
+#include "mocap/firmware/scenario.h"
+
+namespace mocap::firmware {
+
+struct SimRunOptions {
+  std::string scenario_path;
+  std::string out_dir;          // overrides config.output_dir
+  bool report_memory = false;   // prints peak RSS now and then (simulated minutes)
+  // Called with the box before it runs (tests: allocation counting).
+  std::function<void(Box&)> before_run;
+  BoxHooks hooks;               // after_frame / log, for tests
+};
+
+// Runs the scenario. Returns the exit status (0 when the scenario ends); errors in the scenario
+// or its clip are printed and give 1. Recovers cut-off takes in the output folder first.
+int run_sim_box(BoxConfig config, const SimRunOptions& options);
+
+// Peak and current resident set size of this process, kB (from /proc/self/status).
+struct MemoryUse {
+  long rss_kb = 0;
+  long peak_rss_kb = 0;
+};
+MemoryUse memory_use();
+
+}  // namespace mocap::firmware

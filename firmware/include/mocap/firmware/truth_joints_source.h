@@ -1,0 +1,39 @@
+// A stand-in joints source for the simulated platform only: the simulated camera's true 2D joints
+// plus Gaussian noise, used until the tracker (core, the tracking issue) lands. Never on the box.
+#pragma once
+
+#include <cstdint>
+#include <random>
+
+#include "mocap/firmware/joints_source.h"
+#include "mocap/platform/sim_camera.h"
+
+namespace mocap::firmware {
+
+class TruthJointsSource final : public JointsSource {
+ public:
+  // `noise_px`: std. dev. of the noise per coordinate; `seed`: the noise's own generator.
+  TruthJointsSource(const platform::SimCamera& camera, double noise_px, std::uint64_t seed)
+      : camera_(camera), noise_(0.0f, static_cast<float>(noise_px)), rng_(seed),
+        noisy_(noise_px > 0) {}
+
+  void locate(const platform::FrameView& frame, TrackedFrame& out) override {
+    const platform::SimTruth& truth = camera_.truth(frame.slot);
+    for (std::size_t j = 0; j < out.joints.size(); ++j) {
+      out.joints[j] = truth.joints2[j];
+      if (noisy_) out.joints[j] += Eigen::Vector2f(noise_(rng_), noise_(rng_));
+      out.confidence[j] = 1.0f;
+    }
+    out.evidence.clear();
+    out.found = true;
+  }
+  const char* name() const override { return "sim truth (stand-in until the tracker lands)"; }
+
+ private:
+  const platform::SimCamera& camera_;
+  std::normal_distribution<float> noise_;
+  std::mt19937_64 rng_;
+  bool noisy_;
+};
+
+}  // namespace mocap::firmware

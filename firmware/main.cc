@@ -1,0 +1,122 @@
+// mocapbox: the capture box. On the board: libcamera, libgpiod, the steady clock. On the host:
+// `--platform sim --scenario FILE --out DIR` runs a simulated rehearsal.
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "mocap/firmware/box.h"
+#include "mocap/firmware/config.h"
+#include "mocap/firmware/recovery.h"
+#include "mocap/firmware/sim_box.h"
+#include "mocap/platform/clock.h"
+#include "mocap/platform/gpiod_gpio.h"
+#include "mocap/platform/libcamera_camera.h"
+
+namespace {
+
+void on_signal(int) { mocap::firmware::Box::request_stop(); }
+
+void install_signal_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGINT, &sa, nullptr);
+}
+
+int fail(const std::string& message) {
+  std::fprintf(stderr, "mocapbox: %s\n", message.c_str());
+  return 1;
+}
+
+int run_board(const mocap::firmware::BoxConfig& config) {
+  using namespace mocap;
+  for (const auto& r : firmware::recover_takes(config.output_dir))
+    std::printf("%s take %s%s\n", r.ok ? "recovered" : "could not recover", r.dir.c_str(),
+                r.ok ? "" : (": " + r.error).c_str());
+  platform::GpiodOptions go;
+  go.chip = config.gpio.chip;
+  go.record_line = static_cast<unsigned>(config.gpio.record_line);
+  go.mark_line = static_cast<unsigned>(config.gpio.mark_line);
+  go.ready_led_line = static_cast<unsigned>(config.gpio.ready_led_line);
+  go.rec_led_line = static_cast<unsigned>(config.gpio.rec_led_line);
+  go.fault_led_line = static_cast<unsigned>(config.gpio.fault_led_line);
+  go.buttons_active_low = config.gpio.buttons_active_low;
+  auto gpio = platform::open_gpiod(go);
+  if (!gpio) return fail(gpio.error());
+
+  platform::LibcameraOptions co;
+  co.camera_id = config.camera.id;
+  co.width = config.camera.width;
+  co.height = config.camera.height;
+  co.fps = config.camera.fps;
+  co.buffer_count = config.camera.buffers;
+  co.rotate_180 = config.camera.rotate_180;
+  auto camera = platform::open_libcamera(co);
+
+  // The tracker (frames -> 2D joints) comes with the tracking issue; until it lands the board
+  // cannot find the dancer in its frames, and says so instead of recording nothing.
+  firmware::JointsSource* joints = nullptr;
+  if (camera && !joints)
+    return fail("this build has no tracker yet (frames -> joints); only --platform sim runs");
+
+  platform::SteadyClock clock;
+  firmware::BoxDevices devices;
+  devices.camera = camera ? camera->get() : nullptr;
+  devices.camera_error = camera ? "" : camera.error();
+  devices.gpio = gpio->get();
+  devices.clock = &clock;
+  devices.joints = joints;
+  if (!camera) std::fprintf(stderr, "mocapbox: %s\n", camera.error().c_str());
+  firmware::Box box(config, devices, {});
+  return box.run();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"mocapbox: the motion-capture box"};
+  std::string config_path;
+  std::string platform_name = "board";
+  std::string scenario_path;
+  std::string out_dir;
+  bool report_memory = false;
+  app.add_option("--config", config_path, "Config file (JSON)")
+      ->default_str(mocap::firmware::kDefaultConfigPath);
+  app.add_option("--platform", platform_name, "board (camera, GPIO) or sim (host simulation)")
+      ->check(CLI::IsMember({"board", "sim"}));
+  app.add_option("--scenario", scenario_path, "Scenario file (JSON), with --platform sim");
+  app.add_option("--out", out_dir, "Folder for takes (overrides the config's output_dir)");
+  app.add_flag("--report-memory", report_memory,
+               "Print resident memory every 10 (simulated) minutes and at the end");
+  CLI11_PARSE(app, argc, argv);
+
+  mocap::firmware::BoxConfig config;
+  std::error_code ec;
+  if (!config_path.empty()) {
+    auto loaded = mocap::firmware::load_config(config_path);
+    if (!loaded) return fail(loaded.error());
+    config = *loaded;
+  } else if (std::filesystem::exists(mocap::firmware::kDefaultConfigPath, ec)) {
+    auto loaded = mocap::firmware::load_config(mocap::firmware::kDefaultConfigPath);
+    if (!loaded) return fail(loaded.error());
+    config = *loaded;
+  }
+  if (!out_dir.empty()) config.output_dir = out_dir;
+  install_signal_handlers();
+
+  if (platform_name == "sim") {
+    if (scenario_path.empty()) return fail("--platform sim needs --scenario FILE");
+    mocap::firmware::SimRunOptions options;
+    options.scenario_path = scenario_path;
+    options.out_dir = out_dir;
+    options.report_memory = report_memory;
+    return mocap::firmware::run_sim_box(config, options);
+  }
+  if (!scenario_path.empty()) return fail("--scenario needs --platform sim");
+  return run_board(config);
+}

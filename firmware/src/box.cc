@@ -1,0 +1,424 @@
+// The box's frame loop (see box.h).
+#include "mocap/firmware/box.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <thread>
+
+#include "mocap/core/anthropometry.h"
+
+#ifndef MOCAP_VERSION
+#define MOCAP_VERSION "unknown"
+#endif
+
+namespace mocap::firmware {
+namespace {
+
+std::atomic<bool> g_stop_requested{false};
+
+constexpr std::int64_t kFrameWaitNs = 100 * platform::kNsPerMs;
+// A dancer counts as tracked for this long after the last frame that found one.
+constexpr std::int64_t kFoundHoldNs = 500 * platform::kNsPerMs;
+
+std::string iso_time(std::int64_t unix_ms) {
+  const std::time_t s = static_cast<std::time_t>(unix_ms / 1000);
+  std::tm tm{};
+  gmtime_r(&s, &tm);
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900,
+                tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec,
+                static_cast<int>(unix_ms % 1000));
+  return buf;
+}
+
+PipelineOptions pipeline_options(const BoxConfig& c) {
+  PipelineOptions o;
+  o.body = c.body;
+  o.fps = c.camera.fps;
+  o.lag = c.decoder.lag;
+  o.cost = c.decoder.cost;
+  o.noise_px = c.decoder.noise_px;
+  o.calibrate = c.calibration.enabled;
+  o.calibration_s = c.calibration.seconds;
+  o.dancer_height_m = c.dancer_height_m;
+  o.default_metres_per_pixel = c.metres_per_pixel;
+  o.width = c.camera.width;
+  o.height = c.camera.height;
+  return o;
+}
+
+}  // namespace
+
+std::string take_folder_name(std::int64_t unix_ms) {
+  const std::time_t s = static_cast<std::time_t>(unix_ms / 1000);
+  std::tm tm{};
+  gmtime_r(&s, &tm);
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "take-%04d%02d%02d-%02d%02d%02d", tm.tm_year + 1900, tm.tm_mon + 1,
+                tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec);
+  return buf;
+}
+
+void Box::request_stop() { g_stop_requested.store(true); }
+
+Box::Box(const BoxConfig& config, BoxDevices devices, BoxHooks hooks)
+    : config_(config),
+      devices_(devices),
+      hooks_(std::move(hooks)),
+      machine_(platform::to_ns(config.gpio.hold_to_shutdown_s)),
+      debouncers_{platform::Debouncer(platform::to_ns(config.gpio.debounce_ms * 1e-3)),
+                  platform::Debouncer(platform::to_ns(config.gpio.debounce_ms * 1e-3))} {
+  pipeline_ = std::make_unique<TakePipeline>(pipeline_options(config));
+  WriterOptions wo;
+  wo.width = config.camera.width;
+  wo.height = config.camera.height;
+  wo.lockstep = hooks_.lockstep;
+  wo.video_slots = config.take.review_video ? 6 : 0;
+  writer_ = std::make_unique<TakeWriter>(wo);
+  rows_.resize(static_cast<std::size_t>(pipeline_->max_rows_per_push()));
+  frame_t_.resize(static_cast<std::size_t>(pipeline_->max_rows_per_push() + 64));
+  if (!hooks_.log)
+    hooks_.log = [](const char* line) {
+      std::fputs(line, stdout);
+      std::fflush(stdout);
+    };
+}
+
+Box::~Box() = default;
+
+void Box::log(const char* format, ...) {
+  char line[512];
+  const double t = platform::seconds(devices_.clock->now_ns() - start_ns_);
+  int n = std::snprintf(line, sizeof line, "[%9.3f] ", t);
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(line + n, sizeof line - static_cast<std::size_t>(n) - 1, format, args);
+  va_end(args);
+  n = static_cast<int>(std::strlen(line));
+  line[n] = '\n';
+  line[n + 1] = '\0';
+  hooks_.log(line);
+}
+
+void Box::set_state_logged() {
+  if (machine_.state() == logged_state_) return;
+  logged_state_ = machine_.state();
+  log("state %s", std::string(state_name(logged_state_)).c_str());
+}
+
+int Box::run() {
+  g_stop_requested.store(false);
+  start_ns_ = devices_.clock->now_ns();
+  wall_start_ms_ = std::chrono::duration_cast<std::chrono::milliseconds>(
+                       std::chrono::system_clock::now().time_since_epoch())
+                       .count();
+  log("state starting (mocapbox %s, camera %s, gpio %s, joints from %s)", MOCAP_VERSION,
+      devices_.camera ? devices_.camera->name().c_str() : "none", devices_.gpio->name().c_str(),
+      devices_.joints ? devices_.joints->name() : "none");
+  update_leds(devices_.clock->now_ns());
+  if (!devices_.camera) {
+    machine_.camera_lost();
+    log("camera error: %s", devices_.camera_error.c_str());
+  } else if (auto s = devices_.camera->start(); !s) {
+    machine_.camera_lost();
+    log("camera error: %s", s.error().c_str());
+  } else {
+    machine_.camera_started();
+  }
+  set_state_logged();
+  last_frame_ns_ = devices_.clock->now_ns();
+
+  for (;;) {
+    std::int64_t now = devices_.clock->now_ns();
+    if (g_stop_requested.load()) {
+      log("signal: finishing");
+      perform(machine_.shutdown_requested(), now, "signal");
+    } else if (hooks_.done && hooks_.done(now)) {
+      log("scenario over");
+      perform(machine_.shutdown_requested(), now, "scenario_end");
+    }
+    if (machine_.state() == BoxState::shutting_down) break;
+
+    platform::FrameView frame;
+    platform::FrameWait wait = platform::FrameWait::lost;
+    if (devices_.camera)  // paces the loop, also once lost (it waits, or moves simulated time)
+      wait = devices_.camera->next_frame(frame, kFrameWaitNs);
+    else  // no camera at all (board): nothing else paces the loop
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    now = devices_.clock->now_ns();
+    read_buttons(now);
+    perform(machine_.tick(now), now, "shutdown");
+
+    if (wait == platform::FrameWait::frame) {
+      last_frame_ns_ = now;
+      if (stalled_) {
+        stalled_ = false;
+        log("camera running again");
+      }
+      process(frame);
+      devices_.camera->release(frame);
+    } else if (wait == platform::FrameWait::timeout) {
+      if (!stalled_ && now - last_frame_ns_ > platform::to_ns(config_.camera.stall_timeout_s)) {
+        stalled_ = true;
+        log("camera stalled: no frame for %.1f s", platform::seconds(now - last_frame_ns_));
+      }
+      if (stalled_) leds_.warning_until_ns = now + kWarningNs;
+    } else if (devices_.camera && machine_.fault() != FaultCause::camera) {
+      log("camera lost: %s", devices_.camera->error().c_str());
+      perform(machine_.camera_lost(), now, "camera_loss");
+    }
+    if (devices_.camera) {
+      const std::int64_t dropped = devices_.camera->stats().dropped;
+      if (dropped > last_dropped_) {
+        log("dropped %lld frame(s)", static_cast<long long>(dropped - last_dropped_));
+        last_dropped_ = dropped;
+        leds_.warning_until_ns = now + kWarningNs;
+      }
+    }
+    if (recording_ && writer_->disk_failed()) {
+      log("disk error: %s", writer_->disk_error().c_str());
+      perform(machine_.disk_error(), now, "disk_full");
+    }
+    if (writer_->takes_closed() > takes_closed_seen_) {
+      takes_closed_seen_ = writer_->takes_closed();
+      const std::string error = writer_->last_close_error();
+      if (error.empty())
+        log("take closed: %s", last_take_dir_.c_str());
+      else
+        log("take closed with an error: %s", error.c_str());
+      machine_.take_closed();
+    }
+    if (hooks_.on_tick) hooks_.on_tick(now);
+    set_state_logged();
+    update_leds(now);
+  }
+
+  // Shutting down: the take (if any) was stopped; wait for the writer to close it.
+  writer_->wait_idle();
+  if (writer_->takes_closed() > takes_closed_seen_) {
+    takes_closed_seen_ = writer_->takes_closed();
+    log("take closed: %s", last_take_dir_.c_str());
+  }
+  if (devices_.camera) devices_.camera->stop();
+  set_state_logged();
+  update_leds(devices_.clock->now_ns());
+  stats_.writer_overruns = writer_->stats().ring_overruns;
+  stats_.dropped = last_dropped_;
+  log("stopped: %lld frames, %lld dropped, %lld takes, frame %.0f us mean, %.0f us worst",
+      static_cast<long long>(stats_.frames), static_cast<long long>(stats_.dropped),
+      static_cast<long long>(stats_.takes), stats_.frame_us_mean, stats_.frame_us_max);
+  if (!config_.shutdown_command.empty() && !g_stop_requested.load() && !hooks_.done) {
+    log("running shutdown command: %s", config_.shutdown_command.c_str());
+    if (std::system(config_.shutdown_command.c_str()) != 0) log("shutdown command failed");
+  }
+  return 0;
+}
+
+void Box::read_buttons(std::int64_t now) {
+  auto edges = devices_.gpio->read_edges(edges_);
+  if (!edges) {
+    log("gpio error: %s", edges.error().c_str());
+    return;
+  }
+  auto handle = [&](platform::Button b, const platform::ButtonChange& c) {
+    if (b == platform::Button::record) {
+      perform(c.pressed ? machine_.record_pressed(c.t_ns) : machine_.record_released(c.t_ns), c.t_ns,
+              "record_button");
+    } else if (c.pressed) {
+      perform(machine_.mark_pressed(c.t_ns), c.t_ns, "mark");
+    }
+  };
+  for (int i = 0; i < *edges; ++i) {
+    const auto& e = edges_[static_cast<std::size_t>(i)];
+    if (auto c = debouncers_[static_cast<std::size_t>(e.button)].on_edge(e.pressed, e.t_ns)) handle(e.button, *c);
+  }
+  for (int b = 0; b < platform::kButtonCount; ++b)
+    if (auto c = debouncers_[static_cast<std::size_t>(b)].update(now)) handle(static_cast<platform::Button>(b), *c);
+}
+
+void Box::perform(Action a, std::int64_t t_ns, const char* reason) {
+  switch (a) {
+    case Action::none: break;
+    case Action::start_take:
+      if (recording_) stop_take("record_button");
+      start_take(t_ns);
+      break;
+    case Action::stop_take: stop_take(reason); break;
+    case Action::add_mark:
+      if (pending_mark_count_ < static_cast<int>(pending_marks_.size()))
+        pending_marks_[static_cast<std::size_t>(pending_mark_count_++)] = t_ns;
+      leds_.mark_blink_until_ns = t_ns + kLedFlashNs;
+      log("mark %lld", static_cast<long long>(++marks_));
+      break;
+    case Action::ignore_mark:
+      leds_.ignored_blink_until_ns = t_ns + kLedFlashNs;
+      log("mark ignored (not recording)");
+      break;
+    case Action::shutdown: log("shutting down"); break;
+  }
+  set_state_logged();
+}
+
+void Box::start_take(std::int64_t t_ns) {
+  const std::int64_t unix_ms = wall_start_ms_ + (t_ns - start_ns_) / platform::kNsPerMs;
+  std::string name = take_folder_name(unix_ms);
+  std::error_code ec;
+  for (int n = 2; std::filesystem::exists(config_.output_dir + "/" + name, ec) ||
+                  config_.output_dir + "/" + name == last_take_dir_;
+       ++n)
+    name = take_folder_name(unix_ms) + "-" + std::to_string(n);
+  TakeStart start;
+  start.dir = config_.output_dir + "/" + name;
+  start.body = config_.body;
+  start.fps = config_.camera.fps;
+  start.review_video = config_.take.review_video;
+  start.doc = {
+      {"software_version", MOCAP_VERSION},
+      {"start_time", iso_time(unix_ms)},
+      {"frame_rate", config_.camera.fps},
+      {"resolution", {config_.camera.width, config_.camera.height}},
+      {"camera", devices_.camera ? devices_.camera->name() : ""},
+      {"joints_source", devices_.joints ? devices_.joints->name() : ""},
+      {"body", std::string(body_name(config_.body))},
+      {"units", {{"joints2d", "px, u right, v down"},
+                 {"joints3d", "m, x right, y up, z toward the camera"}}},
+      {"time_base", "frame 0 is the first frame at or after the RECORD press; t is seconds since "
+                    "the press"},
+      {"config", config_to_json(config_)},
+      {"calibration", {{"calibrated", false}, {"pending", true}}},
+  };
+  writer_->open(std::move(start));
+  pipeline_->begin_take();
+  recording_ = true;
+  take_start_ns_ = t_ns;
+  take_frames_ = 0;
+  take_dropped_start_ = devices_.camera ? devices_.camera->stats().dropped : 0;
+  last_flush_t_ = 0;
+  pending_mark_count_ = 0;
+  marks_ = 0;
+  calibration_sent_ = false;
+  leds_.calibrating = config_.calibration.enabled;
+  last_take_dir_ = config_.output_dir + "/" + name;
+  ++stats_.takes;
+  log("take started: %s", last_take_dir_.c_str());
+}
+
+void Box::emit_rows(int n) {
+  for (int i = 0; i < n; ++i) {
+    const Pose3Row& r = rows_[static_cast<std::size_t>(i)];
+    writer_->push_joints3d(r.frame, frame_t_[static_cast<std::size_t>(r.frame) % frame_t_.size()],
+                           r.joints_m, r.confidence);
+  }
+  if (!calibration_sent_ && pipeline_->calibration_decided()) {
+    calibration_sent_ = true;
+    leds_.calibrating = false;
+    const Calibration& c = pipeline_->calibration();
+    nlohmann::json j = {{"calibrated", c.calibrated},
+                        {"pose_frames", c.pose_frames},
+                        {"window_frames", c.window_frames},
+                        {"metres_per_pixel", pipeline_->metres_per_pixel()}};
+    if (c.calibrated) {
+      nlohmann::json lengths, lengths_px;
+      for (int l = 0; l < link_count(config_.body); ++l) {
+        lengths[link_name(l)] = c.lengths.px[static_cast<std::size_t>(l)] * pipeline_->metres_per_pixel();
+        lengths_px[link_name(l)] = c.lengths.px[static_cast<std::size_t>(l)];
+      }
+      j["link_lengths_m"] = lengths;
+      j["link_lengths_px"] = lengths_px;
+    }
+    writer_->set_calibration(std::move(j));
+    log(c.calibrated ? "calibrated (%d of %d frames in the pose)"
+                     : "no calibration pose (%d of %d frames): lengths estimated online",
+        c.pose_frames, c.window_frames);
+  }
+}
+
+void Box::stop_take(const char* reason) {
+  if (!recording_) return;
+  int n = 0;
+  do {
+    n = pipeline_->finish(rows_);
+    emit_rows(n);
+  } while (n == static_cast<int>(rows_.size()));
+  // Marks pressed after the last frame belong to no frame of this take.
+  pending_mark_count_ = 0;
+  const std::int64_t dropped =
+      (devices_.camera ? devices_.camera->stats().dropped : 0) - take_dropped_start_;
+  const WriterStats ws = writer_->stats();
+  writer_->close({{"stop_reason", reason},
+                  {"dropped_frames", dropped},
+                  {"frames_seen", take_frames_},
+                  {"writer_overruns", ws.ring_overruns},
+                  {"review_video_dropped", ws.video_dropped}});
+  recording_ = false;
+  leds_.calibrating = false;
+  log("take stopped (%s): %lld frames, %lld dropped", reason, static_cast<long long>(take_frames_),
+      static_cast<long long>(dropped));
+}
+
+void Box::process(const platform::FrameView& frame) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::int64_t waited0 = writer_->lockstep_wait_ns();
+  devices_.joints->locate(frame, tracked_);
+  if (tracked_.found) last_found_ns_ = frame.timestamp_ns;
+  leds_.dancer_found = frame.timestamp_ns - last_found_ns_ < kFoundHoldNs;
+  if (recording_ && frame.timestamp_ns >= take_start_ns_) take_frame(frame);
+  // The frame's own work; in simulation, minus the time it waited for the lockstep writer.
+  const double us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() -
+      static_cast<double>(writer_->lockstep_wait_ns() - waited0) * 1e-3;
+  ++stats_.frames;
+  frame_us_sum_ += us;
+  stats_.frame_us_mean = frame_us_sum_ / static_cast<double>(stats_.frames);
+  if (us > stats_.frame_us_max) stats_.frame_us_max = us;
+  if (hooks_.after_frame) hooks_.after_frame(stats_.frames);
+}
+
+void Box::take_frame(const platform::FrameView& frame) {
+  const std::int64_t k = take_frames_++;
+  const double t = platform::seconds(frame.timestamp_ns - take_start_ns_);
+  frame_t_[static_cast<std::size_t>(k) % frame_t_.size()] = t;
+  bool marked = false;
+  // A mark belongs to the first frame at or after its press.
+  int kept = 0;
+  for (int i = 0; i < pending_mark_count_; ++i) {
+    const std::int64_t m = pending_marks_[static_cast<std::size_t>(i)];
+    if (m <= frame.timestamp_ns) {
+      writer_->push_marker(k, platform::seconds(m - take_start_ns_));
+      marked = true;
+    } else {
+      pending_marks_[static_cast<std::size_t>(kept++)] = m;
+    }
+  }
+  pending_mark_count_ = kept;
+  writer_->push_joints2d(k, t, tracked_.joints, tracked_.confidence);
+  emit_rows(pipeline_->push(tracked_, rows_));
+  if (config_.take.review_video) writer_->push_video(frame, tracked_.joints, tracked_.found, t, marked);
+  if (t - last_flush_t_ >= config_.take.flush_interval_s) {
+    writer_->flush();
+    last_flush_t_ = t;
+  }
+  if (t >= config_.take.max_seconds) perform(machine_.take_limit(), frame.timestamp_ns, "max_length");
+}
+
+void Box::update_leds(std::int64_t now) {
+  leds_.state = machine_.state();
+  leds_.fault = machine_.fault();
+  const auto want = led_pattern(leds_, now);
+  for (int l = 0; l < platform::kLedCount; ++l) {
+    const auto i = static_cast<std::size_t>(l);
+    if (leds_set_ && want[i] == led_state_[i]) continue;
+    if (auto s = devices_.gpio->set_led(static_cast<platform::Led>(l), want[i]); !s)
+      log("gpio error: %s", s.error().c_str());
+    led_state_[i] = want[i];
+  }
+  leds_set_ = true;
+}
+
+}  // namespace mocap::firmware

@@ -1,0 +1,155 @@
+// The box on the simulated platform (see sim_box.h).
+#include "mocap/firmware/sim_box.h"
+
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "mocap/firmware/recovery.h"
+#include "mocap/firmware/truth_joints_source.h"
+#include "mocap/platform/debounce.h"
+#include "mocap/platform/sim_camera.h"
+#include "mocap/platform/sim_gpio.h"
+
+namespace mocap::firmware {
+
+MemoryUse memory_use() {
+  MemoryUse m;
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("VmRSS:", 0) == 0) m.rss_kb = std::stol(line.substr(6));
+    if (line.rfind("VmHWM:", 0) == 0) m.peak_rss_kb = std::stol(line.substr(6));
+  }
+  return m;
+}
+
+int run_sim_box(BoxConfig config, const SimRunOptions& options) {
+  auto scenario = load_scenario(options.scenario_path);
+  if (!scenario) {
+    std::fprintf(stderr, "mocapbox: %s\n", scenario.error().c_str());
+    return 1;
+  }
+  std::string bvh_text;
+  {
+    std::ifstream in(scenario->bvh_path, std::ios::binary);
+    if (!in) {
+      std::fprintf(stderr, "mocapbox: %s: bvh: cannot read %s\n", options.scenario_path.c_str(),
+                   scenario->bvh_path.c_str());
+      return 1;
+    }
+    std::ostringstream s;
+    s << in.rdbuf();
+    bvh_text = s.str();
+  }
+  if (!options.out_dir.empty()) config.output_dir = options.out_dir;
+
+  for (const auto& r : recover_takes(config.output_dir)) {
+    if (r.ok)
+      std::printf("recovered take %s (%lld frames)\n", r.dir.c_str(), r.frames);
+    else
+      std::printf("could not recover %s: %s\n", r.dir.c_str(), r.error.c_str());
+  }
+
+  platform::SimDancerOptions dancer_options;
+  dancer_options.fps = config.camera.fps;
+  dancer_options.calibration_s = config.calibration.seconds + 0.2;
+  dancer_options.map = scenario->map;
+  auto dancer = platform::SimDancer::from_bvh(bvh_text, dancer_options);
+  if (!dancer) {
+    std::fprintf(stderr, "mocapbox: %s: %s\n", scenario->bvh_path.c_str(), dancer.error().c_str());
+    return 1;
+  }
+  // The dancer takes the calibration pose at every RECORD press (as debounced by the box).
+  std::vector<platform::ButtonEdge> script;
+  for (const auto& e : scenario->events)
+    script.push_back({e.button, e.press, platform::to_ns(e.t)});
+  {
+    std::vector<platform::ButtonEdge> sorted = script;
+    std::stable_sort(sorted.begin(), sorted.end(),
+                     [](const auto& a, const auto& b) { return a.t_ns < b.t_ns; });
+    platform::Debouncer record(platform::to_ns(config.gpio.debounce_ms * 1e-3));
+    std::vector<std::int64_t> presses;
+    for (const auto& e : sorted)
+      if (e.button == platform::Button::record)
+        if (auto c = record.on_edge(e.pressed, e.t_ns); c && c->pressed) presses.push_back(c->t_ns);
+    dancer->set_calibration_times(std::move(presses));
+  }
+
+  platform::SimCameraFaults camera_faults;
+  std::vector<std::int64_t> disk_full_at, kill_at;
+  for (const auto& f : scenario->faults) {
+    const std::int64_t t = platform::to_ns(f.t);
+    switch (f.kind) {
+      case FaultKind::camera_stall: camera_faults.stalls.push_back({t, platform::to_ns(f.seconds)}); break;
+      case FaultKind::camera_loss:
+        if (camera_faults.loss_ns < 0 || t < camera_faults.loss_ns) camera_faults.loss_ns = t;
+        break;
+      case FaultKind::drop_frames: camera_faults.drops.push_back({t, f.count}); break;
+      case FaultKind::disk_full: disk_full_at.push_back(t); break;
+      case FaultKind::kill: kill_at.push_back(t); break;
+    }
+  }
+
+  platform::SimClock clock;
+  platform::SimCamera camera(clock, *dancer, config.camera.fps, camera_faults, config.camera.width,
+                             config.camera.height);
+  const std::int64_t start_ns = clock.now_ns();
+  platform::SimGpio gpio(clock, script, 1 << 16, [&](const platform::LedChange& c) {
+    std::printf("[%9.3f] LED %s %s\n", platform::seconds(c.t_ns - start_ns),
+                std::string(platform::led_name(c.led)).c_str(), c.on ? "on" : "off");
+    std::fflush(stdout);
+  });
+  TruthJointsSource joints(camera, scenario->truth_noise_px, scenario->seed);
+
+  BoxHooks hooks = options.hooks;
+  hooks.lockstep = true;
+  const std::int64_t end_ns = platform::to_ns(scenario->duration);
+  hooks.done = [end_ns](std::int64_t now) { return now >= end_ns; };
+  Box* box_ptr = nullptr;
+  std::size_t next_disk = 0;
+  std::sort(disk_full_at.begin(), disk_full_at.end());
+  const std::int64_t kill_ns =
+      kill_at.empty() ? -1 : *std::min_element(kill_at.begin(), kill_at.end());
+  std::int64_t next_memory_ns = 0;
+  const bool report_memory = options.report_memory;
+  hooks.on_tick = [&](std::int64_t now) {
+    while (next_disk < disk_full_at.size() && disk_full_at[next_disk] <= now) {
+      std::printf("[%9.3f] fault: disk full\n", platform::seconds(now - start_ns));
+      box_ptr->writer().inject_disk_full();
+      ++next_disk;
+    }
+    if (kill_ns >= 0 && now >= kill_ns) {
+      std::printf("[%9.3f] fault: kill (SIGKILL, as a power cut)\n", platform::seconds(now - start_ns));
+      std::fflush(stdout);
+      std::raise(SIGKILL);
+    }
+    if (report_memory && now >= next_memory_ns) {
+      const MemoryUse m = memory_use();
+      std::printf("[%9.3f] memory: rss %ld kB, peak rss %ld kB\n", platform::seconds(now - start_ns),
+                  m.rss_kb, m.peak_rss_kb);
+      std::fflush(stdout);
+      next_memory_ns = now + 600 * platform::kNsPerSecond;
+    }
+  };
+
+  BoxDevices devices;
+  devices.camera = &camera;
+  devices.gpio = &gpio;
+  devices.clock = &clock;
+  devices.joints = &joints;
+  Box box(config, devices, hooks);
+  box_ptr = &box;
+  if (options.before_run) options.before_run(box);
+  const int status = box.run();
+  if (report_memory) {
+    const MemoryUse m = memory_use();
+    std::printf("[%9.3f] memory: rss %ld kB, peak rss %ld kB (end)\n",
+                platform::seconds(clock.now_ns() - start_ns), m.rss_kb, m.peak_rss_kb);
+  }
+  std::fflush(stdout);
+  return status;
+}
+
+}  // namespace mocap::firmware

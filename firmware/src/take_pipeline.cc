@@ -1,0 +1,107 @@
+// The take pipeline: calibration window, then the online decoder (see take_pipeline.h).
+#include "mocap/firmware/take_pipeline.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mocap::firmware {
+
+TakePipeline::TakePipeline(const PipelineOptions& options)
+    : options_(options),
+      window_capacity_(options.calibrate
+                           ? std::max(1, static_cast<int>(std::lround(options.calibration_s * options.fps)))
+                           : 0),
+      window_(static_cast<std::size_t>(std::max(window_capacity_, 1))),
+      metres_per_pixel_(options.default_metres_per_pixel),
+      confidence_ring_(static_cast<std::size_t>(window_capacity_ + options.lag + 4)) {
+  decoder_config_.body = options.body;
+  decoder_config_.cost = options.cost;
+  decoder_config_.lag = options.lag;
+  decoder_config_.fps = static_cast<float>(options.fps);
+  decoder_config_.noise_px = static_cast<float>(options.noise_px);
+  decoder_config_.geometry.body = options.body;
+  decoder_config_.geometry.noise_px = static_cast<float>(options.noise_px);
+}
+
+TakePipeline::~TakePipeline() = default;
+
+void TakePipeline::begin_take() {
+  decoder_ = std::make_unique<FlipDecoder>(decoder_config_);
+  window_size_ = 0;
+  decided_ = window_capacity_ == 0;
+  calibration_ = Calibration{};
+  metres_per_pixel_ = options_.default_metres_per_pixel;
+  frames_ = 0;
+}
+
+const LinkLengths& TakePipeline::lengths() const { return decoder_->lengths(); }
+
+void TakePipeline::emit(const PoseEstimate& e, std::span<Pose3Row> out, int& n) {
+  Pose3Row& row = out[static_cast<std::size_t>(n++)];
+  row.frame = e.frame;
+  const LinkLengths& lengths = decoder_->lengths();
+  const int links = link_count(options_.body);
+  // The decoder's pose with every link at its skeleton length: a projection longer than the
+  // link (noise) leaves the link in the image plane but too long, and the take's skeleton is
+  // rigid (take.bvh reproduces these joints exactly).
+  Joints3 fitted = e.joints;
+  for (int l = 0; l < links; ++l) {
+    const Link& link = kLinks[static_cast<std::size_t>(l)];
+    const auto p = static_cast<std::size_t>(index(link.parent));
+    const auto c = static_cast<std::size_t>(index(link.child));
+    const Eigen::Vector3f d = e.joints[c] - e.joints[p];
+    const float norm = d.norm();
+    const float length = lengths.px[static_cast<std::size_t>(l)];
+    fitted[c] = fitted[p] + (norm > 1e-6f && length > 0 ? Eigen::Vector3f(d * (length / norm)) : d);
+  }
+  const auto s = static_cast<float>(metres_per_pixel_);
+  const float cx = 0.5f * static_cast<float>(options_.width);
+  const float cy = 0.5f * static_cast<float>(options_.height);
+  const auto& confidence = confidence_ring_[static_cast<std::size_t>(e.frame) % confidence_ring_.size()];
+  for (std::size_t j = 0; j < row.joints_m.size(); ++j) {
+    if (static_cast<int>(j) >= joint_count(options_.body)) {
+      row.joints_m[j] = Eigen::Vector3f::Zero();
+      row.confidence[j] = 0;
+      continue;
+    }
+    row.joints_m[j] = Eigen::Vector3f((fitted[j].x() - cx) * s, (fitted[j].y() + cy) * s, fitted[j].z() * s);
+    // A joint is as sure as its 2D position and the depth sign of the link that reaches it.
+    const int l = link_to(static_cast<Joint>(j));
+    const float sign = l < 0 ? 1.0f : e.sign_confidence[static_cast<std::size_t>(l)];
+    row.confidence[j] = std::min(confidence[j], sign);
+  }
+}
+
+void TakePipeline::decide(std::span<Pose3Row> out, int& n) {
+  calibration_ = calibrate(std::span<const Joints2>(window_.data(), static_cast<std::size_t>(window_size_)),
+                           options_.body, options_.dancer_height_m);
+  if (calibration_.calibrated) {
+    decoder_->set_initial_pose(calibration_.initial_pose);
+    metres_per_pixel_ = calibration_.metres_per_pixel;
+  }
+  decided_ = true;
+  for (int f = 0; f < window_size_; ++f)
+    if (decoder_->push(window_[static_cast<std::size_t>(f)], estimate_)) emit(estimate_, out, n);
+}
+
+int TakePipeline::push(const TrackedFrame& frame, std::span<Pose3Row> out) {
+  int n = 0;
+  confidence_ring_[static_cast<std::size_t>(frames_) % confidence_ring_.size()] = frame.confidence;
+  ++frames_;
+  if (!decided_) {
+    window_[static_cast<std::size_t>(window_size_++)] = frame.joints;
+    if (window_size_ == window_capacity_) decide(out, n);
+    return n;
+  }
+  if (decoder_->push(frame.joints, estimate_)) emit(estimate_, out, n);
+  return n;
+}
+
+int TakePipeline::finish(std::span<Pose3Row> out) {
+  int n = 0;
+  if (!decided_) decide(out, n);  // a take shorter than the calibration window
+  while (static_cast<std::size_t>(n) < out.size() && decoder_->flush(estimate_)) emit(estimate_, out, n);
+  return n;
+}
+
+}  // namespace mocap::firmware

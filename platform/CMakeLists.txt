@@ -1,0 +1,2 @@
+# platform: the box's outside world behind small interfaces (camera, GPIO, clock).
+add_subdirectory(devices)

@@ -1,0 +1,35 @@
+# The box's devices: camera (libcamera, video file, simulated), GPIO (libgpiod, simulated), clocks.
+# Interfaces: platform/include/mocap/platform/*.h (namespace mocap::platform).
+set(MOCAP_PLATFORM_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/../include)
+
+# Interfaces, clocks, debouncing, the frame hand-off queue and the simulated buttons: no devices.
+add_library(mocap_platform STATIC clock.cc names.cc slot_queue.cc debounce.cc sim_gpio.cc)
+target_include_directories(mocap_platform PUBLIC ${MOCAP_PLATFORM_INCLUDE})
+target_link_libraries(mocap_platform PUBLIC mocap_core PRIVATE mocap_warnings)
+
+# The simulated dancer and camera (host simulation; OpenCV draws the stand-in frames).
+add_library(mocap_sim_camera STATIC sim_dancer.cc sim_camera.cc)
+target_link_libraries(mocap_sim_camera PUBLIC mocap_platform opencv_core PRIVATE opencv_imgproc
+                      mocap_warnings)
+target_include_directories(mocap_sim_camera SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+
+# A video file as a camera (OpenCV videoio).
+find_package(OpenCV REQUIRED COMPONENTS core imgproc videoio)
+add_library(mocap_video_file STATIC video_file_camera.cc)
+target_link_libraries(mocap_video_file PUBLIC mocap_platform PRIVATE opencv_core opencv_videoio
+                      mocap_warnings)
+target_include_directories(mocap_video_file SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+# The real backends, built and linked on every Linux build so that they never rot.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBCAMERA REQUIRED IMPORTED_TARGET libcamera)
+pkg_check_modules(LIBGPIOD REQUIRED IMPORTED_TARGET libgpiod)
+
+add_library(mocap_libcamera STATIC libcamera_camera.cc)
+target_link_libraries(mocap_libcamera PUBLIC mocap_platform PRIVATE PkgConfig::LIBCAMERA
+                      mocap_warnings)
+# libcamera's headers are not -Wshadow/-Wconversion clean: include them as system headers.
+target_include_directories(mocap_libcamera SYSTEM PRIVATE ${LIBCAMERA_INCLUDE_DIRS})
+
+add_library(mocap_gpiod STATIC gpiod_gpio.cc)
+target_link_libraries(mocap_gpiod PUBLIC mocap_platform PRIVATE PkgConfig::LIBGPIOD mocap_warnings)
