@@ -27,3 +27,13 @@ add_test(NAME mocap_cli.install COMMAND ${CMAKE_COMMAND} --install ${CMAKE_BINAR
 add_test(NAME mocap_cli.installed_binary_runs COMMAND ${CMAKE_BINARY_DIR}/test-install/bin/mocap bench --repeats 1 --exhaustive-frames 2)
 set_tests_properties(mocap_cli.install PROPERTIES FIXTURES_SETUP installed)
 set_tests_properties(mocap_cli.installed_binary_runs PROPERTIES FIXTURES_REQUIRED installed PASS_REGULAR_EXPRESSION "allocations_per_frame")
+
+# The box: devices (sim backends, failure paths of the real ones) and firmware (config, states,
+# LEDs, takes end to end on the sim platform, running the mocapbox binary).
+mocap_test_suite(mocap_platform_device_tests platform_devices mocap_sim_camera mocap_libcamera mocap_gpiod)
+mocap_test_suite(mocap_firmware_tests firmware mocap_firmware_sim)
+target_compile_definitions(mocap_firmware_tests PRIVATE MOCAP_BOX_BINARY="$<TARGET_FILE:mocapbox>"
+                           MOCAP_FIRMWARE_DIR="${PROJECT_SOURCE_DIR}/firmware")
+add_dependencies(mocap_firmware_tests mocapbox)
+mocap_test_suite(mocap_box_alloc_tests firmware_alloc mocap_firmware_sim mocap_eval)
+target_compile_definitions(mocap_box_alloc_tests PRIVATE MOCAP_BOX_BINARY="$<TARGET_FILE:mocapbox>")

@@ -21,7 +21,8 @@ std::array<bool, platform::kLedCount> led_pattern(const LedInputs& in, std::int6
     case BoxState::ready: ready = dancer; break;
     case BoxState::recording:
       ready = dancer;
-      rec = in.calibrating ? blink(now, kFast) : now >= in.mark_blink_until_ns;
+      rec = in.calibrating ? blink(now, kFast)
+                           : !(now >= in.mark_blink_until_ns - kLedFlashNs && now < in.mark_blink_until_ns);
       break;
     case BoxState::finishing:
       ready = dancer;
@@ -34,9 +35,11 @@ std::array<bool, platform::kLedCount> led_pattern(const LedInputs& in, std::int6
     case BoxState::shutting_down: break;
   }
   if (in.state != BoxState::recording && in.state != BoxState::finishing &&
-      in.state != BoxState::shutting_down && now < in.ignored_blink_until_ns)
+      in.state != BoxState::shutting_down && now >= in.ignored_blink_until_ns - kLedFlashNs &&
+      now < in.ignored_blink_until_ns)
     rec = true;
-  if (!fault && in.state != BoxState::shutting_down && now < in.warning_until_ns)
+  if (!fault && in.state != BoxState::shutting_down && now >= in.warning_until_ns - kWarningNs &&
+      now < in.warning_until_ns)
     fault = blink(now, kWarn);
   return {ready, rec, fault};
 }

@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cstdint>
+#include <climits>
 
 #include "mocap/firmware/state_machine.h"
 #include "mocap/platform/gpio.h"
@@ -22,9 +23,10 @@ struct LedInputs {
   FaultCause fault = FaultCause::none;
   bool dancer_found = false;
   bool calibrating = false;
-  std::int64_t mark_blink_until_ns = 0;
-  std::int64_t ignored_blink_until_ns = 0;
-  std::int64_t warning_until_ns = 0;  // dropped frames or a stalled camera
+  // Each flash lasts up to its end time, from kLedFlashNs (kWarningNs) before it.
+  std::int64_t mark_blink_until_ns = INT64_MIN / 2;
+  std::int64_t ignored_blink_until_ns = INT64_MIN / 2;
+  std::int64_t warning_until_ns = INT64_MIN / 2;  // dropped frames or a stalled camera
 };
 
 inline constexpr std::int64_t kLedFlashNs = 150'000'000;

@@ -1,0 +1,44 @@
+// The frame loop allocates nothing after start-up: the whole box (sim camera, truth joints,
+// decoder, take writer thread) runs a scenario while the allocation counter (which replaces the
+// global operator new in this binary) is read after every frame.
+#include <gtest/gtest.h>
+
+#include "../firmware/box_test_support.h"
+#include "mocap/eval/alloc_counter.h"
+#include "mocap/firmware/sim_box.h"
+
+namespace mocap::firmware {
+namespace {
+
+using namespace testing;
+using nlohmann::json;
+
+TEST(BoxAllocations, NoneWhileRecordingOrReadyAfterStartUp) {
+  const auto dir = scratch_dir();
+  json events = json::array();
+  click(events, 1.0, "record");   // frame 30; calibration decided at frame 60
+  click(events, 4.0, "mark");
+  click(events, 9.0, "record");   // frame 270
+  write_text(dir / "s.json", scenario(12, events).dump());
+  BoxConfig config;
+  config.take.review_video = false;  // OpenCV's MJPG encoder allocates (on the writer thread)
+  SimRunOptions o;
+  o.scenario_path = (dir / "s.json").string();
+  o.out_dir = (dir / "takes").string();
+  o.hooks.log = [](const char*) {};
+  std::vector<std::int64_t> counts(400, -1);
+  o.hooks.after_frame = [&counts](std::int64_t frame) {
+    if (frame < static_cast<std::int64_t>(counts.size()))
+      counts[static_cast<std::size_t>(frame)] = eval::allocation_count();
+  };
+  ASSERT_EQ(run_sim_box(config, o), 0);
+  // Recording, after the calibration window (a mark at frame 120 included): frames 70..260.
+  EXPECT_EQ(counts[260] - counts[70], 0) << "allocations while recording";
+  // Ready, after the take closed: frames 290..355.
+  EXPECT_EQ(counts[355] - counts[290], 0) << "allocations while ready";
+  // The counter does see the take's start (decoder, files): the check can fail.
+  EXPECT_GT(counts[35] - counts[25], 0);
+}
+
+}  // namespace
+}  // namespace mocap::firmware
