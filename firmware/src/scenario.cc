@@ -41,7 +41,7 @@ Result<Scenario> parse_scenario(const std::string& text, const std::string& path
   const json j = json::parse(text, nullptr, false);
   if (j.is_discarded() || !j.is_object()) return Error{path + ": expected a JSON object"};
   if (const auto k = unknown_key(j, {"bvh", "map", "duration", "events", "faults",
-                                     "truth_noise_px", "seed"});
+                                     "truth_noise_px", "seed", "pixel_format"});
       !k.empty())
     return Error{path + ": unknown key \"" + k + "\""};
   const auto dir = std::filesystem::path(path).parent_path();
@@ -73,6 +73,12 @@ Result<Scenario> parse_scenario(const std::string& text, const std::string& path
   if (j.contains("seed")) {
     if (!j["seed"].is_number_unsigned()) return Error{path + ": seed: must be a whole number >= 0"};
     s.seed = j["seed"].get<std::uint64_t>();
+  }
+  if (j.contains("pixel_format")) {
+    const json& f = j["pixel_format"];
+    if (!f.is_string() || (f != "bgr" && f != "yuv420"))
+      return Error{path + ": pixel_format: must be \"bgr\" or \"yuv420\""};
+    s.yuv420 = f == "yuv420";
   }
   const json events = j.value("events", json::array());
   if (!events.is_array()) return Error{path + ": events: must be a list"};

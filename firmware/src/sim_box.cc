@@ -93,8 +93,18 @@ int run_sim_box(BoxConfig config, const SimRunOptions& options) {
   }
 
   platform::SimClock clock;
-  platform::SimCamera camera(clock, *dancer, config.camera.fps, camera_faults, config.camera.width,
-                             config.camera.height);
+  platform::SimCameraOptions camera_options;
+  camera_options.fps = config.camera.fps;
+  camera_options.width = config.camera.width;
+  camera_options.height = config.camera.height;
+  camera_options.yuv420 = scenario->yuv420;
+  camera_options.seed = scenario->seed;
+  auto camera_made = platform::SimCamera::create(clock, *dancer, camera_options, camera_faults);
+  if (!camera_made) {
+    std::fprintf(stderr, "mocapbox: %s\n", camera_made.error().c_str());
+    return 1;
+  }
+  platform::SimCamera& camera = **camera_made;
   const std::int64_t start_ns = clock.now_ns();
   platform::SimGpio gpio(clock, script, 1 << 16, [&](const platform::LedChange& c) {
     std::printf("[%9.3f] LED %s %s\n", platform::seconds(c.t_ns - start_ns),

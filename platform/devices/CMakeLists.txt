@@ -7,9 +7,9 @@ add_library(mocap_platform STATIC clock.cc names.cc slot_queue.cc debounce.cc si
 target_include_directories(mocap_platform PUBLIC ${MOCAP_PLATFORM_INCLUDE})
 target_link_libraries(mocap_platform PUBLIC mocap_core PRIVATE mocap_warnings)
 
-# The simulated dancer and camera (host simulation; OpenCV draws the stand-in frames).
+# The simulated dancer and camera (host simulation: the renderer of platform/sim films it).
 add_library(mocap_sim_camera STATIC sim_dancer.cc sim_camera.cc)
-target_link_libraries(mocap_sim_camera PUBLIC mocap_platform opencv_core PRIVATE opencv_imgproc
+target_link_libraries(mocap_sim_camera PUBLIC mocap_platform mocap_sim opencv_core PRIVATE
                       mocap_warnings)
 target_include_directories(mocap_sim_camera SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 

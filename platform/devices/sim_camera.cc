@@ -3,21 +3,40 @@
 
 #include <cmath>
 
-#include <opencv2/imgproc.hpp>
-
 namespace mocap::platform {
 
-SimCamera::SimCamera(SimClock& clock, const SimDancer& dancer, double fps, SimCameraFaults faults,
-                     int width, int height)
-    : clock_(clock), dancer_(dancer), fps_(fps), faults_(std::move(faults)), width_(width),
-      height_(height) {
-  for (auto& image : images_) image.create(height_, width_, CV_8UC3);
-  // A plain hall: a floor and a wall, so the review video has something behind the dancer.
-  background_.create(height_, width_, CV_8UC3);
-  background_.setTo(cv::Scalar(150, 160, 170));
-  background_(cv::Rect(0, height_ * 3 / 4, width_, height_ - height_ * 3 / 4))
-      .setTo(cv::Scalar(70, 95, 120));
+Result<std::unique_ptr<SimCamera>> SimCamera::create(SimClock& clock, const SimDancer& dancer,
+                                                     const SimCameraOptions& options,
+                                                     SimCameraFaults faults) {
+  std::unique_ptr<SimCamera> c(new SimCamera(clock, dancer, options, std::move(faults)));
+  sim::CameraOptions o;
+  o.width = options.width;
+  o.height = options.height;
+  o.fps = options.fps;
+  o.format = options.yuv420 ? sim::PixelFormat::yuv420 : sim::PixelFormat::bgr;
+  o.seed = options.seed;
+  // The scripted drops and stalls: sensor frames that never arrive (the sequence jumps).
+  for (std::int64_t s = 0, n = std::llround(24 * 3600 * options.fps); s < n; ++s) {
+    if (c->faults_.loss_ns >= 0 && c->frame_time_ns(s) >= c->faults_.loss_ns) break;
+    if (c->skipped(s)) o.sensor.drop_frames.push_back(s);
+    if (s > 0 && c->faults_.stalls.empty() && c->faults_.drops.empty()) break;
+  }
+  if (auto v = sim::validate(o); !v) return Error{"sim camera: " + v.error()};
+  auto camera = sim::SimulatedCamera::create(o, c->poses_);
+  if (!camera) return Error{"sim camera: " + camera.error()};
+  c->camera_ = std::make_unique<sim::SimulatedCamera>(std::move(*camera));
+  for (int i = 0; i < kSlots; ++i) {
+    c->images_[static_cast<std::size_t>(i)] = c->camera_->allocate_frame();
+    c->sim_truth_[static_cast<std::size_t>(i)] = c->camera_->allocate_truth();
+  }
+  return c;
 }
+
+SimCamera::SimCamera(SimClock& clock, const SimDancer& dancer, const SimCameraOptions& options,
+                     SimCameraFaults faults)
+    : clock_(clock), dancer_(dancer), options_(options), fps_(options.fps),
+      faults_(std::move(faults)), poses_(dancer, 1e9), width_(options.width),
+      height_(options.height) {}
 
 Status SimCamera::start() {
   started_ = true;
@@ -28,12 +47,14 @@ std::int64_t SimCamera::frame_time_ns(std::int64_t sequence) const {
   return static_cast<std::int64_t>(std::llround(static_cast<double>(sequence) * 1e9 / fps_));
 }
 
-bool SimCamera::skipped(std::int64_t t_ns) const {
+bool SimCamera::skipped(std::int64_t sequence) const {
+  const std::int64_t t_ns = frame_time_ns(sequence);
   for (const auto& s : faults_.stalls)
     if (t_ns >= s.t_ns && t_ns < s.t_ns + s.duration_ns) return true;
-  const auto frame_ns = static_cast<std::int64_t>(1e9 / fps_);
-  for (const auto& d : faults_.drops)
-    if (t_ns >= d.t_ns && t_ns < d.t_ns + d.count * frame_ns - frame_ns / 2) return true;
+  for (const auto& d : faults_.drops) {
+    const std::int64_t first = static_cast<std::int64_t>(std::ceil(static_cast<double>(d.t_ns) * 1e-9 * fps_ - 1e-6));
+    if (sequence >= first && sequence < first + d.count) return true;
+  }
   return false;
 }
 
@@ -54,34 +75,44 @@ FrameWait SimCamera::next_frame(FrameView& out, std::int64_t timeout_ns) {
       clock_.advance_to(deadline);
       return FrameWait::timeout;
     }
-    if (skipped(t)) {  // the sensor counted it, nobody got it
+    if (skipped(next_sequence_)) {  // the sensor counted it, nobody got it
       ++next_sequence_;
       ++stats_.dropped;
       continue;
     }
-    if (busy_[static_cast<std::size_t>(next_slot_)]) {  // the processing thread holds every slot
-      ++next_sequence_;
-      ++stats_.dropped;
-      continue;
+    const int slot = next_slot_;
+    if (busy_[static_cast<std::size_t>(slot)]) {  // a caller bug: every slot is held
+      lost_ = true;
+      return FrameWait::lost;
     }
     clock_.advance_to(t);
-    const int slot = next_slot_;
+    cv::Mat& image = images_[static_cast<std::size_t>(slot)];
+    sim::FrameTruth& st = sim_truth_[static_cast<std::size_t>(slot)];
+    // The renderer skips the same dropped frames, so it delivers this one.
+    if (auto s = camera_->capture(image, st); !s || st.sequence != next_sequence_) {
+      lost_ = true;
+      return FrameWait::lost;
+    }
     next_slot_ = (next_slot_ + 1) % kSlots;
     SimTruth& truth = truth_[static_cast<std::size_t>(slot)];
     truth.sequence = next_sequence_;
-    truth.joints3 = dancer_.pose_at(t);
-    for (std::size_t j = 0; j < truth.joints3.size(); ++j)
-      truth.joints2[j] = {truth.joints3[j].x(), -truth.joints3[j].y()};
+    truth.joints3 = st.joints3;
+    truth.joints2 = st.joints2;
     truth.calibrating = dancer_.calibrating_at(t);
-    render(slot, truth.joints2);
     busy_[static_cast<std::size_t>(slot)] = true;
-    const cv::Mat& image = images_[static_cast<std::size_t>(slot)];
     out = FrameView{};
-    out.format = PixelFormat::bgr24;
     out.width = width_;
     out.height = height_;
     out.planes[0] = image.data;
-    out.strides[0] = static_cast<int>(image.step[0]);
+    if (options_.yuv420) {
+      out.format = PixelFormat::yuv420;
+      out.planes[1] = image.data + width_ * height_;
+      out.planes[2] = out.planes[1] + width_ * height_ / 4;
+      out.strides = {width_, width_ / 2, width_ / 2};
+    } else {
+      out.format = PixelFormat::bgr24;
+      out.strides[0] = static_cast<int>(image.step[0]);
+    }
     out.sequence = next_sequence_++;
     out.timestamp_ns = t;
     out.slot = slot;
@@ -95,20 +126,5 @@ void SimCamera::release(const FrameView& frame) {
 }
 
 std::string SimCamera::error() const { return lost_ ? "sim camera: lost (scripted fault)" : ""; }
-
-void SimCamera::render(int slot, const Joints2& j) {
-  cv::Mat& image = images_[static_cast<std::size_t>(slot)];
-  background_.copyTo(image);
-  for (const auto& link : kLinks) {
-    const auto& a = j[static_cast<std::size_t>(index(link.parent))];
-    const auto& b = j[static_cast<std::size_t>(index(link.child))];
-    cv::line(image, cv::Point(static_cast<int>(a.x()), static_cast<int>(a.y())),
-             cv::Point(static_cast<int>(b.x()), static_cast<int>(b.y())), cv::Scalar(60, 40, 180),
-             9, cv::LINE_8);
-  }
-  const auto& head = j[static_cast<std::size_t>(index(Joint::head))];
-  cv::circle(image, cv::Point(static_cast<int>(head.x()), static_cast<int>(head.y())), 14,
-             cv::Scalar(90, 140, 200), cv::FILLED);
-}
 
 }  // namespace mocap::platform

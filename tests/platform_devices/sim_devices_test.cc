@@ -47,7 +47,9 @@ TEST(SimCamera, FramesAtTheRateWithDropsStallAndLoss) {
   faults.drops.push_back({kNsPerSecond, 3});
   faults.stalls.push_back({2 * kNsPerSecond, kNsPerSecond / 2});
   faults.loss_ns = 3 * kNsPerSecond;
-  SimCamera camera(clock, *dancer, 30, faults);
+  auto made = SimCamera::create(clock, *dancer, {}, faults);
+  ASSERT_TRUE(made.ok()) << made.error();
+  SimCamera& camera = **made;
   ASSERT_TRUE(camera.start().ok());
   FrameView f;
   int frames = 0, timeouts = 0;

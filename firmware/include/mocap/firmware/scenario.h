@@ -5,7 +5,8 @@
 //    "faults": [{"t": s, "kind": "camera_stall", "seconds": s} | {"t": s, "kind": "camera_loss"} |
 //               {"t": s, "kind": "drop_frames", "count": n} | {"t": s, "kind": "disk_full"} |
 //               {"t": s, "kind": "kill"}],
-//    "truth_noise_px": px (optional, default 1), "seed": n (optional)}
+//    "truth_noise_px": px (optional, default 1), "seed": n (optional),
+//    "pixel_format": "bgr"|"yuv420" (optional, default bgr: what the simulated camera delivers)}
 // Paths are relative to the scenario file.
 #pragma once
 
@@ -42,6 +43,7 @@ struct Scenario {
   std::vector<ScenarioFault> faults;
   double truth_noise_px = 1.0;
   std::uint64_t seed = 1;
+  bool yuv420 = false;
 };
 
 // Parses the scenario text; `path` names it in errors and anchors relative paths. Reads the map

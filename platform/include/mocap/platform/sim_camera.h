@@ -1,12 +1,12 @@
-// The simulated camera: films the simulated dancer at a fixed rate in simulated time (it owns the
-// time: each frame moves the SimClock to its timestamp), with scripted faults, and keeps each
-// frame's true joints for tests and for the stand-in joint source (TruthJointsSource).
-//
-// Until the renderer (mocap_sim, platform/sim) lands, frames are a plain background with the
-// dancer drawn as a stick figure: enough for the review video, not for a tracker.
+// The simulated camera as the box sees a camera: the renderer's camera (mocap_sim,
+// platform/sim: the dancer as solids in a rehearsal hall, sensor noise, blur, lighting drift)
+// filming the simulated dancer, in simulated time (it owns the time: each frame moves the
+// SimClock to its timestamp), with the scenario's camera faults, and each frame's true joints for
+// tests and for the stand-in joint source (TruthJointsSource).
 #pragma once
 
 #include <array>
+#include <memory>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -17,6 +17,7 @@
 #include "mocap/platform/camera.h"
 #include "mocap/platform/clock.h"
 #include "mocap/platform/sim_dancer.h"
+#include "mocap/sim/simulated_camera.h"
 
 namespace mocap::platform {
 
@@ -34,6 +35,14 @@ struct SimCameraFaults {
   std::int64_t loss_ns = -1;  // the camera disappears at this time (-1: never)
 };
 
+struct SimCameraOptions {
+  double fps = 30;
+  int width = 640;
+  int height = 480;
+  bool yuv420 = false;     // I420 as libcamera gives, else BGR
+  std::uint64_t seed = 1;  // the sensor's noise and drift
+};
+
 struct SimTruth {
   std::int64_t sequence = -1;
   Joints3 joints3{};  // camera frame, px
@@ -43,9 +52,10 @@ struct SimTruth {
 
 class SimCamera final : public Camera {
  public:
-  // Allocates its frame slots here.
-  SimCamera(SimClock& clock, const SimDancer& dancer, double fps, SimCameraFaults faults,
-            int width = 640, int height = 480);
+  // Allocates its frame slots here. Errors: options the renderer refuses.
+  static Result<std::unique_ptr<SimCamera>> create(SimClock& clock, const SimDancer& dancer,
+                                                   const SimCameraOptions& options,
+                                                   SimCameraFaults faults);
 
   Status start() override;
   void stop() override {}
@@ -54,23 +64,40 @@ class SimCamera final : public Camera {
   void release(const FrameView& frame) override;
   CameraStats stats() const override { return stats_; }
   std::string error() const override;
-  std::string name() const override { return "sim"; }
+  std::string name() const override { return "sim (mocap_sim renderer)"; }
 
   // Truth of the frame in `slot` (as returned by next_frame). Allocates nothing.
   const SimTruth& truth(int slot) const { return truth_[static_cast<std::size_t>(slot)]; }
   std::int64_t frame_time_ns(std::int64_t sequence) const;
 
  private:
-  bool skipped(std::int64_t t_ns) const;
-  void render(int slot, const Joints2& joints);
+  // The dancer as the renderer's pose source (times in seconds).
+  class DancerPoses final : public sim::PoseSource {
+   public:
+    DancerPoses(const SimDancer& dancer, double duration_s) : dancer_(dancer), duration_(duration_s) {}
+    Joints3 pose_at(double t_s) const override { return dancer_.pose_at(to_ns(t_s)); }
+    double duration_s() const override { return duration_; }
+
+   private:
+    const SimDancer& dancer_;
+    double duration_;
+  };
+
+  SimCamera(SimClock& clock, const SimDancer& dancer, const SimCameraOptions& options,
+            SimCameraFaults faults);
+  bool skipped(std::int64_t sequence) const;
 
   static constexpr int kSlots = 3;
   SimClock& clock_;
   const SimDancer& dancer_;
+  SimCameraOptions options_;
   double fps_;
   SimCameraFaults faults_;
+  DancerPoses poses_;
+  std::unique_ptr<sim::SimulatedCamera> camera_;
   int width_;
   int height_;
+  std::array<sim::FrameTruth, kSlots> sim_truth_;
   bool started_ = false;
   bool lost_ = false;
   std::int64_t next_sequence_ = 0;
@@ -78,7 +105,6 @@ class SimCamera final : public Camera {
   std::array<bool, kSlots> busy_{};
   std::array<cv::Mat, kSlots> images_;
   std::array<SimTruth, kSlots> truth_{};
-  cv::Mat background_;
   CameraStats stats_{};
 };
 
