@@ -8,7 +8,7 @@ file(GLOB MOCAP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mocap/
 add_executable(mocap ${MOCAP_CLI_SOURCES})
 # `mocap render` writes videos and pictures: only the tool needs videoio and imgcodecs.
 find_package(OpenCV REQUIRED COMPONENTS videoio imgcodecs)
-target_link_libraries(mocap PRIVATE mocap_eval mocap_sim opencv_videoio opencv_imgcodecs CLI11::CLI11 mocap_warnings)
+target_link_libraries(mocap PRIVATE mocap_eval mocap_sim mocap_firmware mocap_video_file opencv_videoio opencv_imgcodecs CLI11::CLI11 mocap_warnings)
 install(TARGETS mocap RUNTIME DESTINATION bin)
 # `mocap bench` decodes the bundled CMU clip unless told otherwise; installed beside the tool.
 install(FILES ${PROJECT_SOURCE_DIR}/tests/fixtures/cmu_05_02.bvh

@@ -15,5 +15,6 @@ struct Command {
 Command add_eval_command(CLI::App& app);
 Command add_bench_command(CLI::App& app);
 Command add_render_command(CLI::App& app);
+Command add_process_command(CLI::App& app);
 
 }  // namespace mocap::cli

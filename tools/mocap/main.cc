@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
       mocap::cli::add_eval_command(app),
       mocap::cli::add_bench_command(app),
       mocap::cli::add_render_command(app),
+      mocap::cli::add_process_command(app),
   };
   CLI11_PARSE(app, argc, argv);
   for (const auto& command : commands)
