@@ -122,7 +122,7 @@ int run_sim_box(BoxConfig config, const SimRunOptions& options) {
   std::sort(disk_full_at.begin(), disk_full_at.end());
   const std::int64_t kill_ns =
       kill_at.empty() ? -1 : *std::min_element(kill_at.begin(), kill_at.end());
-  std::int64_t next_memory_ns = 0;
+  std::int64_t next_memory_ns = 60 * platform::kNsPerSecond;  // after start-up and a first take
   const bool report_memory = options.report_memory;
   hooks.on_tick = [&](std::int64_t now) {
     while (next_disk < disk_full_at.size() && disk_full_at[next_disk] <= now) {

@@ -55,9 +55,12 @@ Status write_file_atomically(const std::string& dir, const std::string& name,
   return Ok{};
 }
 
-Status finalize_take(const std::string& dir, nlohmann::json doc, SimDisk* sim_disk) {
+namespace {
+
+Status finalize(const std::string& dir, nlohmann::json doc, SimDisk* sim_disk) {
   const auto body = body_from_name(doc.value("body", "full")).value_or(BodyKind::full);
-  const double frame_rate = doc.value("frame_rate", 30.0);
+  double frame_rate = doc.value("frame_rate", 30.0);
+  if (!(frame_rate > 0 && frame_rate <= 1000)) frame_rate = 30.0;
   const std::int64_t frames = count_complete_rows(dir + "/" + kJoints2dCsv);
   auto rows = read_joints3d_csv(dir + "/" + kJoints3dCsv, body);
   if (!rows) return Error{"take " + dir + ": " + rows.error()};
@@ -66,8 +69,9 @@ Status finalize_take(const std::string& dir, nlohmann::json doc, SimDisk* sim_di
   joints.reserve(rows->size());
   for (const auto& r : *rows) joints.push_back(r.joints);
   LinkLengthsM lengths{};
-  const auto& calibration = doc["calibration"];
-  if (calibration.value("calibrated", false) && calibration.contains("link_lengths_m")) {
+  const nlohmann::json calibration = doc.value("calibration", nlohmann::json::object());
+  if (calibration.is_object() && calibration.value("calibrated", false) &&
+      calibration.contains("link_lengths_m") && calibration["link_lengths_m"].is_object()) {
     for (int l = 0; l < link_count(body); ++l)
       lengths[static_cast<std::size_t>(l)] =
           calibration["link_lengths_m"].value(link_name(l), 0.0);
@@ -104,6 +108,17 @@ Status finalize_take(const std::string& dir, nlohmann::json doc, SimDisk* sim_di
     return Error{"take " + dir + ": " + s.error()};
   std::filesystem::remove(dir + "/" + kReserveFile, ec);
   return Ok{};
+}
+
+}  // namespace
+
+Status finalize_take(const std::string& dir, nlohmann::json doc, SimDisk* sim_disk) {
+  // take.json comes from disk on recovery: a field of the wrong type is an error, not a crash.
+  try {
+    return finalize(dir, std::move(doc), sim_disk);
+  } catch (const nlohmann::json::exception& e) {
+    return Error{"take " + dir + ": take.json: " + e.what()};
+  }
 }
 
 }  // namespace mocap::firmware
