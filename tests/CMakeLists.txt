@@ -62,7 +62,7 @@ endif()
 
 # The box: devices (sim backends, failure paths of the real ones) and firmware (config, states,
 # LEDs, takes end to end on the sim platform, running the mocapbox binary).
-mocap_test_suite(mocap_platform_device_tests platform_devices mocap_sim_camera mocap_libcamera mocap_gpiod)
+mocap_test_suite(mocap_platform_device_tests platform_devices mocap_sim_camera mocap_libcamera mocap_gpiod mocap_video_file)
 mocap_test_suite(mocap_firmware_tests firmware mocap_firmware_sim)
 target_compile_definitions(mocap_firmware_tests PRIVATE MOCAP_BOX_BINARY="$<TARGET_FILE:mocapbox>"
                            MOCAP_FIRMWARE_DIR="${PROJECT_SOURCE_DIR}/firmware")
