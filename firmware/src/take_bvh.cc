@@ -115,11 +115,10 @@ LinkLengthsM median_link_lengths(BodyKind body, const std::vector<Joints3>& fram
   return lengths;
 }
 
-std::string take_bvh_text(BodyKind body, const LinkLengthsM& lengths_m,
-                          const std::vector<Joints3>& frames, double fps) {
+std::string take_bvh_header(BodyKind body, const LinkLengthsM& lengths_m, long frames, double fps) {
   const Joints3 rest = rest_pose(lengths_m);
   std::string s = "HIERARCHY\n";
-  // Hierarchy: nodes are depth-first; close braces when the next node is not a descendant.
+  // Nodes are depth-first; close braces when the next node is not a descendant.
   std::vector<int> open;  // node indices whose braces are open
   for (std::size_t i = 0; i < kNodes.size(); ++i) {
     const Node& n = kNodes[i];
@@ -150,43 +149,52 @@ std::string take_bvh_text(BodyKind body, const LinkLengthsM& lengths_m,
     open.pop_back();
     s += std::string(2 * open.size(), ' ') + "}\n";
   }
-  s += "MOTION\nFrames: " + std::to_string(frames.size()) + "\n";
+  s += "MOTION\nFrames: " + std::to_string(frames) + "\n";
   char buf[64];
   std::snprintf(buf, sizeof buf, "Frame Time: %.8f\n", 1.0 / fps);
   s += buf;
+  return s;
+}
 
+void append_take_bvh_frame(std::string& s, BodyKind body, const LinkLengthsM& lengths_m,
+                           const Joints3& frame) {
+  const Joints3 rest = rest_pose(lengths_m);
   std::array<Eigen::Matrix3d, kNodes.size()> world{};
-  for (const Joints3& frame : frames) {
-    bool first = true;
-    for (std::size_t i = 0; i < kNodes.size(); ++i) {
-      const Node& n = kNodes[i];
-      if (!in_body(n, body) || !n.name) continue;
-      const Eigen::Matrix3d parent =
-          n.parent == kNone ? Eigen::Matrix3d::Identity() : world[static_cast<std::size_t>(n.parent)];
-      Eigen::Matrix3d local = Eigen::Matrix3d::Identity();
-      if (n.aim != kNone) {
-        const Eigen::Vector3d rest_dir = pos(rest, n.aim) - pos(rest, n.at);
-        const Eigen::Vector3d want = parent.transpose() * (pos(frame, n.aim) - pos(frame, n.at));
-        if (rest_dir.norm() > 1e-9 && want.norm() > 1e-9 && want.allFinite())
-          local = Eigen::Quaterniond::FromTwoVectors(rest_dir, want).toRotationMatrix();
-      }
-      world[i] = parent * local;
-      // Zrotation Xrotation Yrotation: local = Rz(a) Rx(b) Ry(c), so R(2,1) = sin b,
-      // R(0,1) = -sin a cos b, R(1,1) = cos a cos b, R(2,0) = -cos b sin c, R(2,2) = cos b cos c.
-      // b in [-90, 90] degrees: the small angles for small turns.
-      const double b = std::asin(std::clamp(local(2, 1), -1.0, 1.0));
-      const double a = std::atan2(-local(0, 1), local(1, 1));
-      const double c = std::atan2(-local(2, 0), local(2, 2));
-      const Eigen::Vector3d zxy = Eigen::Vector3d(a, b, c) * (180.0 / M_PI);
-      if (first) {
-        const Eigen::Vector3d root = pos(frame, n.at);
-        append(s, "%.6f %.6f %.6f", root.x(), root.y(), root.z());
-        first = false;
-      }
-      append(s, " %.6f %.6f %.6f", zxy.x(), zxy.y(), zxy.z());
+  bool first = true;
+  for (std::size_t i = 0; i < kNodes.size(); ++i) {
+    const Node& n = kNodes[i];
+    if (!in_body(n, body) || !n.name) continue;
+    const Eigen::Matrix3d parent =
+        n.parent == kNone ? Eigen::Matrix3d::Identity() : world[static_cast<std::size_t>(n.parent)];
+    Eigen::Matrix3d local = Eigen::Matrix3d::Identity();
+    if (n.aim != kNone) {
+      const Eigen::Vector3d rest_dir = pos(rest, n.aim) - pos(rest, n.at);
+      const Eigen::Vector3d want = parent.transpose() * (pos(frame, n.aim) - pos(frame, n.at));
+      if (rest_dir.norm() > 1e-9 && want.norm() > 1e-9 && want.allFinite())
+        local = Eigen::Quaterniond::FromTwoVectors(rest_dir, want).toRotationMatrix();
     }
-    s += "\n";
+    world[i] = parent * local;
+    // Zrotation Xrotation Yrotation: local = Rz(a) Rx(b) Ry(c), so R(2,1) = sin b,
+    // R(0,1) = -sin a cos b, R(1,1) = cos a cos b, R(2,0) = -cos b sin c, R(2,2) = cos b cos c.
+    // b in [-90, 90] degrees: the small angles for small turns.
+    const double b = std::asin(std::clamp(local(2, 1), -1.0, 1.0));
+    const double a = std::atan2(-local(0, 1), local(1, 1));
+    const double c = std::atan2(-local(2, 0), local(2, 2));
+    const Eigen::Vector3d zxy = Eigen::Vector3d(a, b, c) * (180.0 / M_PI);
+    if (first) {
+      const Eigen::Vector3d root = pos(frame, n.at);
+      append(s, "%.6f %.6f %.6f", root.x(), root.y(), root.z());
+      first = false;
+    }
+    append(s, " %.6f %.6f %.6f", zxy.x(), zxy.y(), zxy.z());
   }
+  s += "\n";
+}
+
+std::string take_bvh_text(BodyKind body, const LinkLengthsM& lengths_m,
+                          const std::vector<Joints3>& frames, double fps) {
+  std::string s = take_bvh_header(body, lengths_m, static_cast<long>(frames.size()), fps);
+  for (const Joints3& frame : frames) append_take_bvh_frame(s, body, lengths_m, frame);
   return s;
 }
 

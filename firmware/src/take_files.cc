@@ -63,52 +63,63 @@ std::size_t format_joints3d_row(std::span<char> buf, std::int64_t frame, double 
   return append(buf, used, "\n") ? used : 0;
 }
 
-Result<std::vector<Joints3Row>> read_joints3d_csv(const std::string& path, BodyKind body) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error{path + ": cannot read"};
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+Status Joints3CsvReader::open(const std::string& path, BodyKind body) {
+  path_ = path;
+  body_ = body;
+  line_number_ = 1;
+  error_.clear();
+  in_.open(path, std::ios::binary);
+  if (!in_) return Error{path + ": cannot read"};
+  std::string header;
   const std::string expected = joints3d_header(body);
-  if (text.compare(0, expected.size(), expected) != 0)
+  if (!std::getline(in_, header) || header + "\n" != expected)
     return Error{path + ": the header does not name the " + std::string(body_name(body)) +
                  " body's joints"};
-  std::vector<Joints3Row> rows;
-  std::size_t pos = expected.size();
-  int line = 2;
-  const int values = 4 * joint_count(body);
-  while (pos < text.size()) {
-    const std::size_t end = text.find('\n', pos);
-    if (end == std::string::npos) break;  // torn last line
-    const std::string row_text = text.substr(pos, end - pos);
-    Joints3Row row;
-    const char* s = row_text.c_str();
-    char* next = nullptr;
-    row.frame = std::strtoll(s, &next, 10);
-    bool ok = next != s && *next == ',';
-    if (ok) {
-      s = next + 1;
-      row.t = std::strtod(s, &next);
-      ok = next != s;
-    }
-    for (int v = 0; ok && v < values; ++v) {
-      if (*next != ',') {
-        ok = false;
-        break;
-      }
-      s = next + 1;
-      const double x = std::strtod(s, &next);
-      if (next == s) {
-        ok = false;
-        break;
-      }
-      if (v % 4 < 3) row.joints[static_cast<std::size_t>(v / 4)][v % 4] = static_cast<float>(x);
-    }
-    if (!ok || *next != '\0')
-      return Error{path + ": line " + std::to_string(line) + ": expected " +
-                   std::to_string(2 + values) + " numbers"};
-    rows.push_back(row);
-    pos = end + 1;
-    ++line;
+  return Ok{};
+}
+
+bool Joints3CsvReader::next(Joints3Row& row) {
+  if (!std::getline(in_, line_) || in_.eof()) return false;  // the end, or a torn last line
+  ++line_number_;
+  const int values = 4 * joint_count(body_);
+  row = Joints3Row{};
+  const char* s = line_.c_str();
+  char* next = nullptr;
+  row.frame = std::strtoll(s, &next, 10);
+  bool ok = next != s && *next == ',';
+  if (ok) {
+    s = next + 1;
+    row.t = std::strtod(s, &next);
+    ok = next != s;
   }
+  for (int v = 0; ok && v < values; ++v) {
+    if (*next != ',') {
+      ok = false;
+      break;
+    }
+    s = next + 1;
+    const double x = std::strtod(s, &next);
+    if (next == s) {
+      ok = false;
+      break;
+    }
+    if (v % 4 < 3) row.joints[static_cast<std::size_t>(v / 4)][v % 4] = static_cast<float>(x);
+  }
+  if (!ok || *next != '\0') {
+    error_ = path_ + ": line " + std::to_string(line_number_) + ": expected " +
+             std::to_string(2 + values) + " numbers";
+    return false;
+  }
+  return true;
+}
+
+Result<std::vector<Joints3Row>> read_joints3d_csv(const std::string& path, BodyKind body) {
+  Joints3CsvReader reader;
+  if (auto s = reader.open(path, body); !s) return Error{s.error()};
+  std::vector<Joints3Row> rows;
+  Joints3Row row;
+  while (reader.next(row)) rows.push_back(row);
+  if (!reader.error().empty()) return Error{reader.error()};
   return rows;
 }
 

@@ -26,6 +26,11 @@ using LinkLengthsM = std::array<double, kMaxLinks>;
 // the frame's links have `lengths_m` (the take's joints do). Allocates.
 std::string take_bvh_text(BodyKind body, const LinkLengthsM& lengths_m,
                           const std::vector<Joints3>& frames, double fps);
+// The same in pieces, for writing a take of any length in constant memory: the HIERARCHY and
+// MOTION header lines for `frames` frames, then one line per frame appended to `out`.
+std::string take_bvh_header(BodyKind body, const LinkLengthsM& lengths_m, long frames, double fps);
+void append_take_bvh_frame(std::string& out, BodyKind body, const LinkLengthsM& lengths_m,
+                           const Joints3& frame);
 // The per-link median length over the frames (for takes without calibration).
 LinkLengthsM median_link_lengths(BodyKind body, const std::vector<Joints3>& frames);
 // Which BVH joint (or "X:end" End Site) stands at each model joint, as core's BVH reader names

@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <fstream>
 #include <span>
 #include <string>
 #include <vector>
@@ -48,6 +49,24 @@ struct Joints3Row {
   double t = 0;
   Joints3 joints{};
 };
+
+// Reads joints3d.csv one row at a time (constant memory, for hour-long takes).
+class Joints3CsvReader {
+ public:
+  // Errors: missing file, a header that does not name the body's joints.
+  Status open(const std::string& path, BodyKind body);
+  // The next complete row; false at the end, at a torn last line (a power cut leaves one), or at
+  // a bad row (error() then names its line).
+  bool next(Joints3Row& row);
+  const std::string& error() const { return error_; }
+
+ private:
+  std::ifstream in_;
+  std::string path_, line_, error_;
+  BodyKind body_ = BodyKind::full;
+  int line_number_ = 1;
+};
+
 // The complete rows of a joints3d.csv (a torn last line, as a power cut leaves it, is skipped).
 // Errors: missing file, wrong header, a bad complete row (its line number named).
 Result<std::vector<Joints3Row>> read_joints3d_csv(const std::string& path, BodyKind body);

@@ -3,6 +3,7 @@
 // then the space reserve is given back. Never touches other folders.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -21,6 +22,26 @@ struct SimDisk {
 };
 
 inline constexpr std::size_t kReserveBytes = 1 << 20;
+
+// A file written through a temporary (`name.tmp`) and renamed into place by commit(), so that a
+// power cut leaves the old file or the new one, never a torn one. Writes go through `sim_disk`
+// when given. The first error is kept; commit() then removes the temporary and reports it.
+class AtomicFile {
+ public:
+  AtomicFile(std::string dir, std::string name, SimDisk* sim_disk);
+  ~AtomicFile();  // without commit(): the temporary is removed
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  void write(const char* data, std::size_t n);
+  void write(const std::string& s) { write(s.data(), s.size()); }
+  Status commit();
+
+ private:
+  std::string dir_, path_, tmp_;
+  SimDisk* sim_disk_;
+  int fd_ = -1;
+  std::string error_;
+};
 
 // Writes `text` to `dir/name` through a temporary file, fsync and rename, so that a power cut
 // leaves the old file or the new one. Errors name the file and the reason.
