@@ -14,6 +14,8 @@ struct Command {
 
 Command add_eval_command(CLI::App& app);
 Command add_bench_command(CLI::App& app);
+Command add_prior_train_command(CLI::App& app);
+Command add_prior_score_command(CLI::App& app);
 Command add_render_command(CLI::App& app);
 Command add_process_command(CLI::App& app);
 
