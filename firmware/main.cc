@@ -105,6 +105,9 @@ int main(int argc, char** argv) {
     auto loaded = mocap::firmware::load_config(mocap::firmware::kDefaultConfigPath);
     if (!loaded) return fail(loaded.error());
     config = *loaded;
+  } else {
+    std::fprintf(stderr, "mocapbox: no %s: using the built-in defaults\n",
+                 mocap::firmware::kDefaultConfigPath);
   }
   if (!out_dir.empty()) config.output_dir = out_dir;
   install_signal_handlers();

@@ -267,6 +267,32 @@ TEST(BoxScenario, HoldingRecordShutsTheBoxDownFinishingTheTake) {
   EXPECT_EQ(take_json(t[0])["frames"], 90);
 }
 
+TEST(BoxScenario, SigtermFinishesTheTakeInProgress) {
+  const auto dir = scratch_dir();
+  json events = json::array();
+  click(events, 1.0, "record");
+  write_text(dir / "scenario.json", scenario(100000, events).dump());
+  // A scenario far longer than the test: SIGTERM arrives while the take is being recorded.
+  const std::string command =
+      "sh -c '" + std::string(MOCAP_BOX_BINARY) + " --platform sim --scenario " +
+      (dir / "scenario.json").string() + " --out " + (dir / "takes").string() + " " +
+      config_arg(dir) + " >" + (dir / "out.txt").string() +
+      " 2>&1 & pid=$!; sleep 3; kill -TERM $pid; wait $pid; echo exit=$? >>" +
+      (dir / "out.txt").string() + "'";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  const std::string out = read_text(dir / "out.txt");
+  EXPECT_NE(out.find("signal: finishing"), std::string::npos) << out;
+  EXPECT_NE(out.find("exit=0"), std::string::npos) << out;
+  const auto t = takes(dir);
+  ASSERT_EQ(t.size(), 1u) << out;
+  const json j = take_json(t[0]);
+  EXPECT_TRUE(j["complete"].get<bool>());
+  EXPECT_FALSE(j["recovered"].get<bool>());
+  EXPECT_EQ(j["stop_reason"], "signal");
+  EXPECT_GT(j["frames"].get<int>(), 30);
+  EXPECT_EQ(j["frames_3d"], j["frames"]);
+}
+
 TEST(BoxConfigFile, BadKeyIsRefusedWithItsName) {
   const auto dir = scratch_dir();
   write_text(dir / "bad.conf", R"({"camera": {"fsp": 30}})");
