@@ -91,8 +91,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"board", "sim"}));
   app.add_option("--scenario", scenario_path, "Scenario file (JSON), with --platform sim");
   app.add_option("--out", out_dir, "Folder for takes (overrides the config's output_dir)");
-  app.add_flag("--report-memory", report_memory,
-               "Print resident memory at 1 (simulated) minute, every 10 minutes after, and at the end");
+  app.add_flag(
+      "--report-memory", report_memory,
+      "Print resident memory at 1 (simulated) minute, every 10 minutes after, and at the end");
   CLI11_PARSE(app, argc, argv);
 
   mocap::firmware::BoxConfig config;

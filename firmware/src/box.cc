@@ -228,18 +228,20 @@ void Box::read_buttons(std::int64_t now) {
   }
   auto handle = [&](platform::Button b, const platform::ButtonChange& c) {
     if (b == platform::Button::record) {
-      perform(c.pressed ? machine_.record_pressed(c.t_ns) : machine_.record_released(c.t_ns), c.t_ns,
-              "record_button");
+      perform(c.pressed ? machine_.record_pressed(c.t_ns) : machine_.record_released(c.t_ns),
+              c.t_ns, "record_button");
     } else if (c.pressed) {
       perform(machine_.mark_pressed(c.t_ns), c.t_ns, "mark");
     }
   };
   for (int i = 0; i < *edges; ++i) {
     const auto& e = edges_[static_cast<std::size_t>(i)];
-    if (auto c = debouncers_[static_cast<std::size_t>(e.button)].on_edge(e.pressed, e.t_ns)) handle(e.button, *c);
+    if (auto c = debouncers_[static_cast<std::size_t>(e.button)].on_edge(e.pressed, e.t_ns))
+      handle(e.button, *c);
   }
   for (int b = 0; b < platform::kButtonCount; ++b)
-    if (auto c = debouncers_[static_cast<std::size_t>(b)].update(now)) handle(static_cast<platform::Button>(b), *c);
+    if (auto c = debouncers_[static_cast<std::size_t>(b)].update(now))
+      handle(static_cast<platform::Button>(b), *c);
 }
 
 void Box::perform(Action a, std::int64_t t_ns, const char* reason) {
@@ -286,10 +288,12 @@ void Box::start_take(std::int64_t t_ns) {
       {"camera", devices_.camera ? devices_.camera->name() : ""},
       {"joints_source", devices_.joints ? devices_.joints->name() : ""},
       {"body", std::string(body_name(config_.body))},
-      {"units", {{"joints2d", "px, u right, v down"},
-                 {"joints3d", "m, x right, y up, z toward the camera"}}},
-      {"time_base", "frame 0 is the first frame at or after the RECORD press; t is seconds since "
-                    "the press"},
+      {"units",
+       {{"joints2d", "px, u right, v down"},
+        {"joints3d", "m, x right, y up, z toward the camera"}}},
+      {"time_base",
+       "frame 0 is the first frame at or after the RECORD press; t is seconds since "
+       "the press"},
       {"config", config_to_json(config_)},
       {"calibration", {{"calibrated", false}, {"pending", true}}},
   };
@@ -326,7 +330,8 @@ void Box::emit_rows(int n) {
     if (c.calibrated) {
       nlohmann::json lengths, lengths_px;
       for (int l = 0; l < link_count(config_.body); ++l) {
-        lengths[link_name(l)] = c.lengths.px[static_cast<std::size_t>(l)] * pipeline_->metres_per_pixel();
+        lengths[link_name(l)] =
+            c.lengths.px[static_cast<std::size_t>(l)] * pipeline_->metres_per_pixel();
         lengths_px[link_name(l)] = c.lengths.px[static_cast<std::size_t>(l)];
       }
       j["link_lengths_m"] = lengths;
@@ -399,12 +404,14 @@ void Box::take_frame(const platform::FrameView& frame) {
   pending_mark_count_ = kept;
   writer_->push_joints2d(k, t, tracked_.joints, tracked_.confidence);
   emit_rows(pipeline_->push(tracked_, rows_));
-  if (config_.take.review_video) writer_->push_video(frame, tracked_.joints, tracked_.found, t, marked);
+  if (config_.take.review_video)
+    writer_->push_video(frame, tracked_.joints, tracked_.found, t, marked);
   if (t - last_flush_t_ >= config_.take.flush_interval_s) {
     writer_->flush();
     last_flush_t_ = t;
   }
-  if (t >= config_.take.max_seconds) perform(machine_.take_limit(), frame.timestamp_ns, "max_length");
+  if (t >= config_.take.max_seconds)
+    perform(machine_.take_limit(), frame.timestamp_ns, "max_length");
 }
 
 void Box::update_leds(std::int64_t now) {

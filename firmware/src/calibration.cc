@@ -38,11 +38,10 @@ bool looks_like_calibration_pose(const Joints2& p, BodyKind body) {
       !along(at(p, Joint::right_shoulder), at(p, Joint::right_elbow), left) ||
       !along(at(p, Joint::right_elbow), at(p, Joint::right_wrist), left))
     return false;
-  if (body == BodyKind::full &&
-      (!along(at(p, Joint::left_hip), at(p, Joint::left_knee), down) ||
-       !along(at(p, Joint::left_knee), at(p, Joint::left_ankle), down) ||
-       !along(at(p, Joint::right_hip), at(p, Joint::right_knee), down) ||
-       !along(at(p, Joint::right_knee), at(p, Joint::right_ankle), down)))
+  if (body == BodyKind::full && (!along(at(p, Joint::left_hip), at(p, Joint::left_knee), down) ||
+                                 !along(at(p, Joint::left_knee), at(p, Joint::left_ankle), down) ||
+                                 !along(at(p, Joint::right_hip), at(p, Joint::right_knee), down) ||
+                                 !along(at(p, Joint::right_knee), at(p, Joint::right_ankle), down)))
     return false;
   return true;
 }
@@ -54,7 +53,8 @@ Calibration calibrate(std::span<const Joints2> window, BodyKind body, double dan
   if (n == 0 || !looks_like_calibration_pose(window[0], body)) return c;
   std::array<bool, kMaxWindow> pose{};
   for (int f = 0; f < n; ++f) {
-    pose[static_cast<std::size_t>(f)] = looks_like_calibration_pose(window[static_cast<std::size_t>(f)], body);
+    pose[static_cast<std::size_t>(f)] =
+        looks_like_calibration_pose(window[static_cast<std::size_t>(f)], body);
     c.pose_frames += pose[static_cast<std::size_t>(f)] ? 1 : 0;
   }
   if (c.pose_frames * 10 < n * 6) return c;
@@ -65,17 +65,19 @@ Calibration calibrate(std::span<const Joints2> window, BodyKind body, double dan
   auto pose_values = [&](auto value_of) {
     int m = 0;
     for (int f = 0; f < n; ++f)
-      if (pose[static_cast<std::size_t>(f)]) values[static_cast<std::size_t>(m++)] = value_of(window[static_cast<std::size_t>(f)]);
+      if (pose[static_cast<std::size_t>(f)])
+        values[static_cast<std::size_t>(m++)] = value_of(window[static_cast<std::size_t>(f)]);
     return median(std::span<float>(values.data(), static_cast<std::size_t>(m)));
   };
   for (int l = 0; l < links; ++l) {
     const Link& link = kLinks[static_cast<std::size_t>(l)];
-    c.lengths.px[static_cast<std::size_t>(l)] =
-        pose_values([&](const Joints2& p) { return (at(p, link.child) - at(p, link.parent)).norm(); });
+    c.lengths.px[static_cast<std::size_t>(l)] = pose_values(
+        [&](const Joints2& p) { return (at(p, link.child) - at(p, link.parent)).norm(); });
   }
   // Left and right are the same length in the model (anthropometry, and the decoder assumes so).
   auto pair = [&](int a, int b) {
-    const float m = 0.5f * (c.lengths.px[static_cast<std::size_t>(a)] + c.lengths.px[static_cast<std::size_t>(b)]);
+    const float m = 0.5f * (c.lengths.px[static_cast<std::size_t>(a)] +
+                            c.lengths.px[static_cast<std::size_t>(b)]);
     c.lengths.px[static_cast<std::size_t>(a)] = c.lengths.px[static_cast<std::size_t>(b)] = m;
   };
   pair(link::left_clavicle, link::right_clavicle);
@@ -96,7 +98,8 @@ Calibration calibrate(std::span<const Joints2> window, BodyKind body, double dan
     const float mv = pose_values([&](const Joints2& p) { return at(p, jj).y(); });
     for (int f = 0; f < n; ++f)
       if (pose[static_cast<std::size_t>(f)] &&
-          (at(window[static_cast<std::size_t>(f)], jj) - Eigen::Vector2f(mu, mv)).norm() > 0.04f * height_px)
+          (at(window[static_cast<std::size_t>(f)], jj) - Eigen::Vector2f(mu, mv)).norm() >
+              0.04f * height_px)
         return Calibration{false, {}, {}, 0, c.pose_frames, n};
   }
 
@@ -109,18 +112,17 @@ Calibration calibrate(std::span<const Joints2> window, BodyKind body, double dan
     Eigen::Vector2f d = at(first, link.child) - at(first, link.parent);
     d = Eigen::Vector2f(d.x(), -d.y()).normalized() * c.lengths.px[static_cast<std::size_t>(l)];
     c.initial_pose[static_cast<std::size_t>(index(link.child))] =
-        c.initial_pose[static_cast<std::size_t>(index(link.parent))] + Eigen::Vector3f(d.x(), d.y(), 0);
+        c.initial_pose[static_cast<std::size_t>(index(link.parent))] +
+        Eigen::Vector3f(d.x(), d.y(), 0);
   }
   // Scale: standing, head to the lower ankle is kHeadToAnkleM of kSubjectHeightM; the upper body
   // uses the anthropometric share of head + torso.
   const auto y = [&c](Joint j) { return c.initial_pose[static_cast<std::size_t>(index(j))].y(); };
-  const double extent_px =
-      body == BodyKind::full
-          ? y(Joint::head) - std::min(y(Joint::left_ankle), y(Joint::right_ankle))
-          : y(Joint::head) - y(Joint::waist);
-  const double share = body == BodyKind::full
-                           ? kHeadToAnkleM / kSubjectHeightM
-                           : static_cast<double>(anthro::kHead + anthro::kTorso);
+  const double extent_px = body == BodyKind::full ? y(Joint::head) - std::min(y(Joint::left_ankle),
+                                                                              y(Joint::right_ankle))
+                                                  : y(Joint::head) - y(Joint::waist);
+  const double share = body == BodyKind::full ? kHeadToAnkleM / kSubjectHeightM
+                                              : static_cast<double>(anthro::kHead + anthro::kTorso);
   if (!(extent_px > 1.0)) return Calibration{false, {}, {}, 0, c.pose_frames, n};
   c.metres_per_pixel = dancer_height_m * share / extent_px;
   c.calibrated = true;

@@ -63,8 +63,7 @@ class Reader {
   // Call last: refuses keys nobody read.
   void refuse_unknown() {
     for (const auto& [key, value] : object_.items())
-      if (!used_.count(key) && error_->empty())
-        *error_ = "unknown key \"" + key_name(key) + "\"";
+      if (!used_.count(key) && error_->empty()) *error_ = "unknown key \"" + key_name(key) + "\"";
   }
 
  private:
@@ -193,21 +192,31 @@ json config_to_json(const BoxConfig& c) {
       {"metres_per_pixel", c.metres_per_pixel},
       {"shutdown_command", c.shutdown_command},
       {"camera",
-       {{"id", c.camera.id}, {"width", c.camera.width}, {"height", c.camera.height},
-        {"fps", c.camera.fps}, {"buffers", c.camera.buffers}, {"rotate_180", c.camera.rotate_180},
+       {{"id", c.camera.id},
+        {"width", c.camera.width},
+        {"height", c.camera.height},
+        {"fps", c.camera.fps},
+        {"buffers", c.camera.buffers},
+        {"rotate_180", c.camera.rotate_180},
         {"stall_timeout_s", c.camera.stall_timeout_s}}},
       {"gpio",
-       {{"chip", c.gpio.chip}, {"record_line", c.gpio.record_line},
-        {"mark_line", c.gpio.mark_line}, {"ready_led_line", c.gpio.ready_led_line},
-        {"rec_led_line", c.gpio.rec_led_line}, {"fault_led_line", c.gpio.fault_led_line},
-        {"buttons_active_low", c.gpio.buttons_active_low}, {"debounce_ms", c.gpio.debounce_ms},
+       {{"chip", c.gpio.chip},
+        {"record_line", c.gpio.record_line},
+        {"mark_line", c.gpio.mark_line},
+        {"ready_led_line", c.gpio.ready_led_line},
+        {"rec_led_line", c.gpio.rec_led_line},
+        {"fault_led_line", c.gpio.fault_led_line},
+        {"buttons_active_low", c.gpio.buttons_active_low},
+        {"debounce_ms", c.gpio.debounce_ms},
         {"hold_to_shutdown_s", c.gpio.hold_to_shutdown_s}}},
       {"decoder",
-       {{"lag", c.decoder.lag}, {"cost", std::string(cost_name(c.decoder.cost))},
+       {{"lag", c.decoder.lag},
+        {"cost", std::string(cost_name(c.decoder.cost))},
         {"noise_px", c.decoder.noise_px}}},
       {"calibration", {{"enabled", c.calibration.enabled}, {"seconds", c.calibration.seconds}}},
       {"take",
-       {{"review_video", c.take.review_video}, {"flush_interval_s", c.take.flush_interval_s},
+       {{"review_video", c.take.review_video},
+        {"flush_interval_s", c.take.flush_interval_s},
         {"max_seconds", c.take.max_seconds}}},
   };
 }

@@ -7,9 +7,9 @@ namespace {
 bool blink(std::int64_t now_ns, std::int64_t period_ns) {
   return (now_ns % period_ns) < period_ns / 2;
 }
-constexpr std::int64_t kFast = 200'000'000;   // 5 Hz
+constexpr std::int64_t kFast = 200'000'000;    // 5 Hz
 constexpr std::int64_t kSlow = 1'000'000'000;  // 1 Hz
-constexpr std::int64_t kWarn = 500'000'000;   // 2 Hz
+constexpr std::int64_t kWarn = 500'000'000;    // 2 Hz
 
 }  // namespace
 
@@ -21,8 +21,9 @@ std::array<bool, platform::kLedCount> led_pattern(const LedInputs& in, std::int6
     case BoxState::ready: ready = dancer; break;
     case BoxState::recording:
       ready = dancer;
-      rec = in.calibrating ? blink(now, kFast)
-                           : !(now >= in.mark_blink_until_ns - kLedFlashNs && now < in.mark_blink_until_ns);
+      rec = in.calibrating
+                ? blink(now, kFast)
+                : !(now >= in.mark_blink_until_ns - kLedFlashNs && now < in.mark_blink_until_ns);
       break;
     case BoxState::finishing:
       ready = dancer;

@@ -40,8 +40,8 @@ Result<double> time_of(const json& item, const std::string& where) {
 Result<Scenario> parse_scenario(const std::string& text, const std::string& path) {
   const json j = json::parse(text, nullptr, false);
   if (j.is_discarded() || !j.is_object()) return Error{path + ": expected a JSON object"};
-  if (const auto k = unknown_key(j, {"bvh", "map", "duration", "events", "faults",
-                                     "truth_noise_px", "seed", "pixel_format"});
+  if (const auto k = unknown_key(j, {"bvh", "map", "duration", "events", "faults", "truth_noise_px",
+                                     "seed", "pixel_format"});
       !k.empty())
     return Error{path + ": unknown key \"" + k + "\""};
   const auto dir = std::filesystem::path(path).parent_path();
@@ -136,8 +136,9 @@ Result<Scenario> parse_scenario(const std::string& text, const std::string& path
     } else if (kind == "kill") {
       fault.kind = FaultKind::kill;
     } else {
-      return Error{where + ".kind: must be camera_stall, camera_loss, drop_frames, disk_full or "
-                           "kill"};
+      return Error{where +
+                   ".kind: must be camera_stall, camera_loss, drop_frames, disk_full or "
+                   "kill"};
     }
     if (const auto k = unknown_key(f, allowed); !k.empty())
       return Error{where + ": unknown key \"" + k + "\" for " + kind};

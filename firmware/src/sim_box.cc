@@ -82,7 +82,9 @@ int run_sim_box(BoxConfig config, const SimRunOptions& options) {
   for (const auto& f : scenario->faults) {
     const std::int64_t t = platform::to_ns(f.t);
     switch (f.kind) {
-      case FaultKind::camera_stall: camera_faults.stalls.push_back({t, platform::to_ns(f.seconds)}); break;
+      case FaultKind::camera_stall:
+        camera_faults.stalls.push_back({t, platform::to_ns(f.seconds)});
+        break;
       case FaultKind::camera_loss:
         if (camera_faults.loss_ns < 0 || t < camera_faults.loss_ns) camera_faults.loss_ns = t;
         break;
@@ -131,14 +133,15 @@ int run_sim_box(BoxConfig config, const SimRunOptions& options) {
       ++next_disk;
     }
     if (kill_ns >= 0 && now >= kill_ns) {
-      std::printf("[%9.3f] fault: kill (SIGKILL, as a power cut)\n", platform::seconds(now - start_ns));
+      std::printf("[%9.3f] fault: kill (SIGKILL, as a power cut)\n",
+                  platform::seconds(now - start_ns));
       std::fflush(stdout);
       std::raise(SIGKILL);
     }
     if (report_memory && now >= next_memory_ns) {
       const MemoryUse m = memory_use();
-      std::printf("[%9.3f] memory: rss %ld kB, peak rss %ld kB\n", platform::seconds(now - start_ns),
-                  m.rss_kb, m.peak_rss_kb);
+      std::printf("[%9.3f] memory: rss %ld kB, peak rss %ld kB\n",
+                  platform::seconds(now - start_ns), m.rss_kb, m.peak_rss_kb);
       std::fflush(stdout);
       next_memory_ns = now + 600 * platform::kNsPerSecond;
     }

@@ -54,12 +54,8 @@ Action BoxStateMachine::record_pressed(std::int64_t t_ns) {
   record_down_since_ = t_ns;
   switch (state_) {
     case BoxState::ready:
-    case BoxState::finishing:
-      state_ = BoxState::recording;
-      return Action::start_take;
-    case BoxState::recording:
-      state_ = BoxState::finishing;
-      return Action::stop_take;
+    case BoxState::finishing: state_ = BoxState::recording; return Action::start_take;
+    case BoxState::recording: state_ = BoxState::finishing; return Action::stop_take;
     case BoxState::fault:
       if (fault_ != FaultCause::disk) return Action::ignore_mark;
       state_ = BoxState::recording;  // space may have been freed: try again

@@ -25,30 +25,30 @@ constexpr int J(Joint j) { return index(j); }
 
 // Depth-first, as written. End Sites of wrists and ankles are short hands and feet.
 constexpr std::array<Node, 24> kNodes{{
-    {"waist", kNone, J(Joint::waist), kNone, false},                      // 0 root
-    {"torso", 0, J(Joint::waist), J(Joint::neck), false},                 // 1
-    {"neck", 1, J(Joint::neck), J(Joint::head), false},                   // 2
-    {nullptr, 2, J(Joint::head), kNone, false},                           // 3 head top
+    {"waist", kNone, J(Joint::waist), kNone, false},                       // 0 root
+    {"torso", 0, J(Joint::waist), J(Joint::neck), false},                  // 1
+    {"neck", 1, J(Joint::neck), J(Joint::head), false},                    // 2
+    {nullptr, 2, J(Joint::head), kNone, false},                            // 3 head top
     {"left_clavicle", 1, J(Joint::neck), J(Joint::left_shoulder), false},  // 4
     {"left_shoulder", 4, J(Joint::left_shoulder), J(Joint::left_elbow), false},
     {"left_elbow", 5, J(Joint::left_elbow), J(Joint::left_wrist), false},
     {"left_wrist", 6, J(Joint::left_wrist), kNone, false},
-    {nullptr, 7, kNone, kNone, false},                                    // 8 hand
+    {nullptr, 7, kNone, kNone, false},                                       // 8 hand
     {"right_clavicle", 1, J(Joint::neck), J(Joint::right_shoulder), false},  // 9
     {"right_shoulder", 9, J(Joint::right_shoulder), J(Joint::right_elbow), false},
     {"right_elbow", 10, J(Joint::right_elbow), J(Joint::right_wrist), false},
     {"right_wrist", 11, J(Joint::right_wrist), kNone, false},
-    {nullptr, 12, kNone, kNone, false},                                   // 13 hand
-    {"left_pelvis", 0, J(Joint::waist), J(Joint::left_hip), true},         // 14
+    {nullptr, 12, kNone, kNone, false},                             // 13 hand
+    {"left_pelvis", 0, J(Joint::waist), J(Joint::left_hip), true},  // 14
     {"left_hip", 14, J(Joint::left_hip), J(Joint::left_knee), true},
     {"left_knee", 15, J(Joint::left_knee), J(Joint::left_ankle), true},
     {"left_ankle", 16, J(Joint::left_ankle), kNone, true},
-    {nullptr, 17, kNone, kNone, true},                                    // 18 foot
-    {"right_pelvis", 0, J(Joint::waist), J(Joint::right_hip), true},       // 19
+    {nullptr, 17, kNone, kNone, true},                                // 18 foot
+    {"right_pelvis", 0, J(Joint::waist), J(Joint::right_hip), true},  // 19
     {"right_hip", 19, J(Joint::right_hip), J(Joint::right_knee), true},
     {"right_knee", 20, J(Joint::right_knee), J(Joint::right_ankle), true},
     {"right_ankle", 21, J(Joint::right_ankle), kNone, true},
-    {nullptr, 22, kNone, kNone, true},                                    // 23 foot
+    {nullptr, 22, kNone, kNone, true},  // 23 foot
 }};
 
 // The rest pose (T-pose, facing +z) from the link lengths.
@@ -131,7 +131,8 @@ std::string take_bvh_header(BodyKind body, const LinkLengthsM& lengths_m, long f
     Eigen::Vector3d offset = Eigen::Vector3d::Zero();
     if (n.parent != kNone) {
       const int from = kNodes[static_cast<std::size_t>(n.parent)].at;
-      offset = n.at == kNone ? end_site_offset(static_cast<int>(i)) : Eigen::Vector3d(pos(rest, n.at) - pos(rest, from));
+      offset = n.at == kNone ? end_site_offset(static_cast<int>(i))
+                             : Eigen::Vector3d(pos(rest, n.at) - pos(rest, from));
     }
     if (!n.name)
       s += indent + "End Site\n";

@@ -41,16 +41,16 @@ std::size_t format_joints2d_row(std::span<char> buf, std::int64_t frame, double 
   if (!append(buf, used, "%lld,%.4f", static_cast<long long>(frame), t)) return 0;
   for (int j = 0; j < joint_count(body); ++j) {
     const auto& p = px[static_cast<std::size_t>(j)];
-    if (!append(buf, used, ",%.2f,%.2f,%.3f", static_cast<double>(p.x()), static_cast<double>(p.y()),
+    if (!append(buf, used, ",%.2f,%.2f,%.3f", static_cast<double>(p.x()),
+                static_cast<double>(p.y()),
                 static_cast<double>(confidence[static_cast<std::size_t>(j)])))
       return 0;
   }
   return append(buf, used, "\n") ? used : 0;
 }
 
-std::size_t format_joints3d_row(std::span<char> buf, std::int64_t frame, double t,
-                                const Joints3& m, std::span<const float> confidence,
-                                BodyKind body) {
+std::size_t format_joints3d_row(std::span<char> buf, std::int64_t frame, double t, const Joints3& m,
+                                std::span<const float> confidence, BodyKind body) {
   std::size_t used = 0;
   if (!append(buf, used, "%lld,%.4f", static_cast<long long>(frame), t)) return 0;
   for (int j = 0; j < joint_count(body); ++j) {

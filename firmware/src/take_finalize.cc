@@ -4,10 +4,10 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <algorithm>
 #include <filesystem>
 #include <vector>
 
@@ -88,7 +88,8 @@ struct BvhPass {
   double first_t = 0, last_t = 0;
 };
 
-Result<BvhPass> scan_rows(const std::string& path, BodyKind body, std::vector<std::vector<float>>* link_lengths) {
+Result<BvhPass> scan_rows(const std::string& path, BodyKind body,
+                          std::vector<std::vector<float>>* link_lengths) {
   Joints3CsvReader reader;
   if (auto s = reader.open(path, body); !s) return Error{s.error()};
   BvhPass pass;
@@ -174,7 +175,8 @@ Status finalize(const std::string& dir, nlohmann::json doc, SimDisk* sim_disk) {
   if (pass->frames > 0) doc["duration_s"] = pass->last_t;
 
   const Status bvh = write_bvh(dir, body, lengths, pass->frames, frame_rate, sim_disk);
-  nlohmann::json files = {{"joints2d", kJoints2dCsv}, {"joints3d", kJoints3dCsv}, {"markers", kMarkersCsv}};
+  nlohmann::json files = {
+      {"joints2d", kJoints2dCsv}, {"joints3d", kJoints3dCsv}, {"markers", kMarkersCsv}};
   if (bvh)
     files["bvh"] = kTakeBvh;
   else

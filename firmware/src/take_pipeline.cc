@@ -8,9 +8,10 @@ namespace mocap::firmware {
 
 TakePipeline::TakePipeline(const PipelineOptions& options)
     : options_(options),
-      window_capacity_(options.calibrate
-                           ? std::max(1, static_cast<int>(std::lround(options.calibration_s * options.fps)))
-                           : 0),
+      window_capacity_(
+          options.calibrate
+              ? std::max(1, static_cast<int>(std::lround(options.calibration_s * options.fps)))
+              : 0),
       window_(static_cast<std::size_t>(std::max(window_capacity_, 1))),
       metres_per_pixel_(options.default_metres_per_pixel),
       confidence_ring_(static_cast<std::size_t>(window_capacity_ + options.lag + 4)) {
@@ -57,14 +58,16 @@ void TakePipeline::emit(const PoseEstimate& e, std::span<Pose3Row> out, int& n) 
   const auto s = static_cast<float>(metres_per_pixel_);
   const float cx = 0.5f * static_cast<float>(options_.width);
   const float cy = 0.5f * static_cast<float>(options_.height);
-  const auto& confidence = confidence_ring_[static_cast<std::size_t>(e.frame) % confidence_ring_.size()];
+  const auto& confidence =
+      confidence_ring_[static_cast<std::size_t>(e.frame) % confidence_ring_.size()];
   for (std::size_t j = 0; j < row.joints_m.size(); ++j) {
     if (static_cast<int>(j) >= joint_count(options_.body)) {
       row.joints_m[j] = Eigen::Vector3f::Zero();
       row.confidence[j] = 0;
       continue;
     }
-    row.joints_m[j] = Eigen::Vector3f((fitted[j].x() - cx) * s, (fitted[j].y() + cy) * s, fitted[j].z() * s);
+    row.joints_m[j] =
+        Eigen::Vector3f((fitted[j].x() - cx) * s, (fitted[j].y() + cy) * s, fitted[j].z() * s);
     // A joint is as sure as its 2D position and the depth sign of the link that reaches it.
     const int l = link_to(static_cast<Joint>(j));
     const float sign = l < 0 ? 1.0f : e.sign_confidence[static_cast<std::size_t>(l)];
@@ -73,8 +76,9 @@ void TakePipeline::emit(const PoseEstimate& e, std::span<Pose3Row> out, int& n) 
 }
 
 void TakePipeline::decide(std::span<Pose3Row> out, int& n) {
-  calibration_ = calibrate(std::span<const Joints2>(window_.data(), static_cast<std::size_t>(window_size_)),
-                           options_.body, options_.dancer_height_m);
+  calibration_ =
+      calibrate(std::span<const Joints2>(window_.data(), static_cast<std::size_t>(window_size_)),
+                options_.body, options_.dancer_height_m);
   if (calibration_.calibrated) {
     decoder_->set_initial_pose(calibration_.initial_pose);
     metres_per_pixel_ = calibration_.metres_per_pixel;
@@ -100,7 +104,8 @@ int TakePipeline::push(const TrackedFrame& frame, std::span<Pose3Row> out) {
 int TakePipeline::finish(std::span<Pose3Row> out) {
   int n = 0;
   if (!decided_) decide(out, n);  // a take shorter than the calibration window
-  while (static_cast<std::size_t>(n) < out.size() && decoder_->flush(estimate_)) emit(estimate_, out, n);
+  while (static_cast<std::size_t>(n) < out.size() && decoder_->flush(estimate_))
+    emit(estimate_, out, n);
   return n;
 }
 

@@ -34,8 +34,8 @@ class TakeWriter::Video {
         const Link& link = kLinks[static_cast<std::size_t>(l)];
         const auto& a = slot.joints[static_cast<std::size_t>(index(link.parent))];
         const auto& b = slot.joints[static_cast<std::size_t>(index(link.child))];
-        cv::line(image, cv::Point2f(a.x(), a.y()), cv::Point2f(b.x(), b.y()),
-                 cv::Scalar(0, 255, 0), 2, cv::LINE_AA);
+        cv::line(image, cv::Point2f(a.x(), a.y()), cv::Point2f(b.x(), b.y()), cv::Scalar(0, 255, 0),
+                 2, cv::LINE_AA);
       }
       for (int j = 0; j < joint_count(body); ++j) {
         const auto& p = slot.joints[static_cast<std::size_t>(j)];
@@ -89,9 +89,9 @@ bool TakeWriter::push(Item&& item) {
     }
     const auto t0 = std::chrono::steady_clock::now();
     idle_.wait(lock, [this] { return count_ < ring_.size(); });
-    lockstep_wait_ns_ += std::chrono::duration_cast<std::chrono::nanoseconds>(
-                             std::chrono::steady_clock::now() - t0)
-                             .count();
+    lockstep_wait_ns_ +=
+        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0)
+            .count();
   }
   ring_[(head_ + count_) % ring_.size()] = std::move(item);
   ++count_;
@@ -118,7 +118,8 @@ bool TakeWriter::push_joints2d(std::int64_t frame, double t, const Joints2& px,
   item.kind = Kind::row2;
   item.frame = frame;
   item.t = t;
-  for (std::size_t j = 0; j < px.size(); ++j) item.xyz[j] = Eigen::Vector3f(px[j].x(), px[j].y(), 0);
+  for (std::size_t j = 0; j < px.size(); ++j)
+    item.xyz[j] = Eigen::Vector3f(px[j].x(), px[j].y(), 0);
   item.confidence = confidence;
   return push(std::move(item));
 }
@@ -158,7 +159,8 @@ bool TakeWriter::push_video(const platform::FrameView& frame, const Joints2& px,
     return false;
   }
   if (frame.format == platform::PixelFormat::bgr24) {
-    const cv::Mat src(frame.height, frame.width, CV_8UC3, const_cast<std::uint8_t*>(frame.planes[0]),
+    const cv::Mat src(frame.height, frame.width, CV_8UC3,
+                      const_cast<std::uint8_t*>(frame.planes[0]),
                       static_cast<std::size_t>(frame.strides[0]));
     src.copyTo(slot->image);
   } else {
@@ -171,7 +173,8 @@ bool TakeWriter::push_video(const platform::FrameView& frame, const Joints2& px,
                         const_cast<std::uint8_t*>(frame.planes[0]));
       cv::cvtColor(src, slot->image, cv::COLOR_YUV2BGR_I420);
     } else {
-      const cv::Mat y(frame.height, frame.width, CV_8UC1, const_cast<std::uint8_t*>(frame.planes[0]),
+      const cv::Mat y(frame.height, frame.width, CV_8UC1,
+                      const_cast<std::uint8_t*>(frame.planes[0]),
                       static_cast<std::size_t>(frame.strides[0]));
       cv::cvtColor(y, slot->image, cv::COLOR_GRAY2BGR);
     }
@@ -226,9 +229,9 @@ void TakeWriter::wait_idle() {
   const auto t0 = std::chrono::steady_clock::now();
   std::unique_lock lock(mutex_);
   idle_.wait(lock, [this] { return count_ == 0 && !busy_; });
-  lockstep_wait_ns_ += std::chrono::duration_cast<std::chrono::nanoseconds>(
-                           std::chrono::steady_clock::now() - t0)
-                           .count();
+  lockstep_wait_ns_ +=
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0)
+          .count();
 }
 
 std::string TakeWriter::disk_error() const {
@@ -293,7 +296,8 @@ bool TakeWriter::put(File& f, const char* data, std::size_t n) {
 void TakeWriter::flush_files() {
   for (File& f : files_) {
     if (!f.fp || disk_failed_.load()) continue;
-    if (std::fflush(f.fp) != 0 || ::fdatasync(fileno(f.fp)) != 0) fail(f.name + ": " + std::strerror(errno));
+    if (std::fflush(f.fp) != 0 || ::fdatasync(fileno(f.fp)) != 0)
+      fail(f.name + ": " + std::strerror(errno));
   }
 }
 
@@ -341,7 +345,8 @@ void TakeWriter::handle(const Item& item) {
     }
     case Kind::video: {
       VideoSlot& slot = *video_slots_[static_cast<std::size_t>(item.video_slot)];
-      if (!disk_failed_.load() && sim_disk_.take(slot.image.total() / 10)) video_->write(slot, body_);
+      if (!disk_failed_.load() && sim_disk_.take(slot.image.total() / 10))
+        video_->write(slot, body_);
       slot.busy.store(false, std::memory_order_release);
       return;
     }
@@ -369,7 +374,9 @@ void TakeWriter::do_open(const TakeStart& start) {
   if (auto s = write_file_atomically(dir_, kTakeJson, doc_.dump(2) + "\n", &sim_disk_); !s)
     return fail(s.error());
   // Space kept back so that a full disk still lets the take close (take.json, take.bvh).
-  if (const int fd = ::open((dir_ + "/" + kReserveFile).c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644); fd >= 0) {
+  if (const int fd =
+          ::open((dir_ + "/" + kReserveFile).c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
+      fd >= 0) {
     (void)::posix_fallocate(fd, 0, static_cast<off_t>(kReserveBytes));
     ::close(fd);
   }

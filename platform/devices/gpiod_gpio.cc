@@ -17,8 +17,9 @@ namespace {
 std::string reason(int err) {
   switch (err) {
     case ENOENT:
-    case ENODEV: return "no such GPIO chip (is this a Raspberry Pi? on a Pi 5 with an older "
-                        "kernel the header pins are on gpiochip4, \"pinctrl-rp1\")";
+    case ENODEV:
+      return "no such GPIO chip (is this a Raspberry Pi? on a Pi 5 with an older "
+             "kernel the header pins are on gpiochip4, \"pinctrl-rp1\")";
     case EACCES:
     case EPERM: return "permission denied (is the user in group gpio?)";
     case EBUSY: return "line busy (another program holds it)";
@@ -98,7 +99,8 @@ class GpiodGpio final : public Gpio {
         // monotonic estimate we have (within a frame).
         if (t > now || now - t > kNsPerSecond) t = now;
         const bool rising = event.event_type == GPIOD_LINE_EVENT_RISING_EDGE;
-        out[static_cast<std::size_t>(n++)] = ButtonEdge{static_cast<Button>(b), rising != active_low_, t};
+        out[static_cast<std::size_t>(n++)] =
+            ButtonEdge{static_cast<Button>(b), rising != active_low_, t};
       }
     }
     std::sort(out.begin(), out.begin() + n,
@@ -129,7 +131,8 @@ Result<std::unique_ptr<Gpio>> open_gpiod(const GpiodOptions& options) {
   errno = 0;
   gpiod_chip* chip = open_chip(options.chip);
   if (!chip)
-    return Error{"GPIO: cannot open chip \"" + options.chip + "\": " + reason(errno ? errno : ENOENT)};
+    return Error{"GPIO: cannot open chip \"" + options.chip +
+                 "\": " + reason(errno ? errno : ENOENT)};
   auto gpio = std::make_unique<GpiodGpio>(chip, options.chip, options.buttons_active_low);
   if (auto status = gpio->request(options); !status) return Error{status.error()};
   return std::unique_ptr<Gpio>(std::move(gpio));

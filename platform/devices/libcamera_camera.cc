@@ -5,7 +5,10 @@
 // slot back through release(), which requeues the request.
 #include "mocap/platform/libcamera_camera.h"
 
-#include <sys/mman.h>
+#include <atomic>
+#include <map>
+#include <mutex>
+#include <vector>
 
 #include <libcamera/camera.h>
 #include <libcamera/camera_manager.h>
@@ -18,18 +21,14 @@
 #include <libcamera/request.h>
 #include <libcamera/stream.h>
 #include <libcamera/version.h>
-
-#include <atomic>
-#include <map>
-#include <mutex>
-#include <vector>
+#include <sys/mman.h>
 
 #include "mocap/platform/slot_queue.h"
 
 // Releases before 0.2 orient the image with CameraConfiguration::transform, later ones with
 // ::orientation (libcamera/orientation.h).
-#define MOCAP_LIBCAMERA_AT_LEAST(major, minor)                                   \
-  (LIBCAMERA_VERSION_MAJOR > (major) ||                                           \
+#define MOCAP_LIBCAMERA_AT_LEAST(major, minor) \
+  (LIBCAMERA_VERSION_MAJOR > (major) ||        \
    (LIBCAMERA_VERSION_MAJOR == (major) && LIBCAMERA_VERSION_MINOR >= (minor)))
 #if MOCAP_LIBCAMERA_AT_LEAST(0, 2)
 #include <libcamera/orientation.h>
@@ -97,7 +96,8 @@ class LibcameraCamera final : public Camera {
     camera_->requestCompleted.connect(this, &LibcameraCamera::on_complete);
     camera_->disconnected.connect(this, &LibcameraCamera::on_disconnected);
     if (const int err = camera_->start(&controls); err < 0)
-      return Error{"camera " + camera_->id() + ": start failed (error " + std::to_string(err) + ")"};
+      return Error{"camera " + camera_->id() + ": start failed (error " + std::to_string(err) +
+                   ")"};
     started_ = true;
     for (auto& slot : slots_)
       if (const int err = camera_->queueRequest(slot.request.get()); err < 0)
@@ -153,8 +153,8 @@ class LibcameraCamera final : public Camera {
     if (!config_ || config_->empty())
       return Error{"camera " + camera_->id() + ": no configuration for video recording"};
     lc::StreamConfiguration& stream_config = config_->at(0);
-    stream_config.size = lc::Size(static_cast<unsigned>(options_.width),
-                                  static_cast<unsigned>(options_.height));
+    stream_config.size =
+        lc::Size(static_cast<unsigned>(options_.width), static_cast<unsigned>(options_.height));
     stream_config.pixelFormat = lc::formats::YUV420;
     stream_config.bufferCount = static_cast<unsigned>(options_.buffer_count);
     if (options_.rotate_180) {
@@ -181,8 +181,8 @@ class LibcameraCamera final : public Camera {
                    std::to_string(options_.width) + "x" + std::to_string(options_.height) +
                    " (offers " + stream_config.size.toString() + ")"};
     if (const int err = camera_->configure(config_.get()); err < 0)
-      return Error{"camera " + camera_->id() + ": configure failed (error " +
-                   std::to_string(err) + ")"};
+      return Error{"camera " + camera_->id() + ": configure failed (error " + std::to_string(err) +
+                   ")"};
     stream_ = stream_config.stream();
     size_ = stream_config.size;
     const int stride = static_cast<int>(stream_config.stride);
@@ -247,7 +247,8 @@ class LibcameraCamera final : public Camera {
     Slot& slot = slots_[index];
     slot.sequence = sequence;
     slot.timestamp_ns = static_cast<std::int64_t>(metadata.timestamp);
-    if (metadata.status != lc::FrameMetadata::FrameSuccess || !queue_->try_push(static_cast<int>(index))) {
+    if (metadata.status != lc::FrameMetadata::FrameSuccess ||
+        !queue_->try_push(static_cast<int>(index))) {
       dropped_.fetch_add(1, std::memory_order_relaxed);
       request->reuse(lc::Request::ReuseBuffers);
       camera_->queueRequest(request);

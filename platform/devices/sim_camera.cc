@@ -34,8 +34,13 @@ Result<std::unique_ptr<SimCamera>> SimCamera::create(SimClock& clock, const SimD
 
 SimCamera::SimCamera(SimClock& clock, const SimDancer& dancer, const SimCameraOptions& options,
                      SimCameraFaults faults)
-    : clock_(clock), dancer_(dancer), options_(options), fps_(options.fps),
-      faults_(std::move(faults)), poses_(dancer, 1e9), width_(options.width),
+    : clock_(clock),
+      dancer_(dancer),
+      options_(options),
+      fps_(options.fps),
+      faults_(std::move(faults)),
+      poses_(dancer, 1e9),
+      width_(options.width),
       height_(options.height) {}
 
 Status SimCamera::start() {
@@ -52,7 +57,8 @@ bool SimCamera::skipped(std::int64_t sequence) const {
   for (const auto& s : faults_.stalls)
     if (t_ns >= s.t_ns && t_ns < s.t_ns + s.duration_ns) return true;
   for (const auto& d : faults_.drops) {
-    const std::int64_t first = static_cast<std::int64_t>(std::ceil(static_cast<double>(d.t_ns) * 1e-9 * fps_ - 1e-6));
+    const std::int64_t first =
+        static_cast<std::int64_t>(std::ceil(static_cast<double>(d.t_ns) * 1e-9 * fps_ - 1e-6));
     if (sequence >= first && sequence < first + d.count) return true;
   }
   return false;

@@ -27,7 +27,8 @@ Joints3 make_t_pose(const LinkLengths& l, const std::array<float, kMaxLinks>& dr
   at(Joint::head) = {0, len(link::head), 0};
   trunk(Joint::left_shoulder, Joint::neck, link::left_clavicle, 1);
   trunk(Joint::right_shoulder, Joint::neck, link::right_clavicle, -1);
-  at(Joint::left_elbow) = at(Joint::left_shoulder) + Eigen::Vector3f(len(link::left_upper_arm), 0, 0);
+  at(Joint::left_elbow) =
+      at(Joint::left_shoulder) + Eigen::Vector3f(len(link::left_upper_arm), 0, 0);
   at(Joint::left_wrist) = at(Joint::left_elbow) + Eigen::Vector3f(len(link::left_forearm), 0, 0);
   at(Joint::right_elbow) =
       at(Joint::right_shoulder) - Eigen::Vector3f(len(link::right_upper_arm), 0, 0);
@@ -52,7 +53,8 @@ Joints3 make_t_pose(const LinkLengths& l, const std::array<float, kMaxLinks>& dr
 
 }  // namespace
 
-Result<SimDancer> SimDancer::from_bvh(const std::string& bvh_text, const SimDancerOptions& options) {
+Result<SimDancer> SimDancer::from_bvh(const std::string& bvh_text,
+                                      const SimDancerOptions& options) {
   auto clip = parse_bvh(bvh_text);
   if (!clip) return Error{"BVH: " + clip.error()};
   auto map = map_skeleton(*clip, BodyKind::full, options.map);
@@ -84,7 +86,8 @@ Result<SimDancer> SimDancer::from_bvh(const std::string& bvh_text, const SimDanc
   // How far each clavicle and pelvis link points down in the clip (median share of its length),
   // so that the calibration pose stands as tall as the dancer does.
   std::array<float, kMaxLinks> drop{};
-  for (const int l : {link::left_clavicle, link::right_clavicle, link::left_pelvis, link::right_pelvis}) {
+  for (const int l :
+       {link::left_clavicle, link::right_clavicle, link::left_pelvis, link::right_pelvis}) {
     const auto& link = kLinks[static_cast<std::size_t>(l)];
     for (std::size_t f = 0; f < d.frames_.size(); ++f) {
       const Eigen::Vector3f v = d.frames_[f][static_cast<std::size_t>(index(link.child))] -

@@ -76,9 +76,10 @@ void BM_BoxFramePipeline(benchmark::State& state) {
     writer.push_joints2d(k, t, tracked.joints, tracked.confidence);
     const int n = pipeline.push(tracked, rows);
     for (int i = 0; i < n; ++i)
-      writer.push_joints3d(rows[static_cast<std::size_t>(i)].frame,
-                           times[static_cast<std::size_t>(rows[static_cast<std::size_t>(i)].frame) % times.size()],
-                           rows[static_cast<std::size_t>(i)].joints_m, rows[static_cast<std::size_t>(i)].confidence);
+      writer.push_joints3d(
+          rows[static_cast<std::size_t>(i)].frame,
+          times[static_cast<std::size_t>(rows[static_cast<std::size_t>(i)].frame) % times.size()],
+          rows[static_cast<std::size_t>(i)].joints_m, rows[static_cast<std::size_t>(i)].confidence);
     if (video) writer.push_video(frame, tracked.joints, tracked.found, t, false);
     if (k % 15 == 14) writer.flush();
     const double us =
@@ -101,6 +102,11 @@ void BM_BoxFramePipeline(benchmark::State& state) {
   state.counters["video_frames_dropped"] = static_cast<double>(writer.stats().video_dropped);
   std::filesystem::remove_all(dir);
 }
-BENCHMARK(BM_BoxFramePipeline)->Arg(0)->Arg(1)->Iterations(900)->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BoxFramePipeline)
+    ->Arg(0)
+    ->Arg(1)
+    ->Iterations(900)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -51,7 +51,10 @@ TEST(BoxInProcess, NoCameraShowsFaultAndRecordsNothing) {
   BoxHooks hooks;
   hooks.log = [](const char*) {};
   int loops = 0;
-  hooks.on_tick = [&](std::int64_t) { clock.advance_to(clock.now_ns() + 100'000'000); ++loops; };
+  hooks.on_tick = [&](std::int64_t) {
+    clock.advance_to(clock.now_ns() + 100'000'000);
+    ++loops;
+  };
   hooks.done = [&](std::int64_t) { return loops >= 5; };
   Box box(config, devices, hooks);
   EXPECT_EQ(box.run(), 0);

@@ -22,13 +22,14 @@ TEST(BoxScenario, TwoTakesAndThreeMarksGiveTwoCompleteTakesWithTheMarkedFrames) 
   const auto dir = scratch_dir();
   json events = json::array();
   click(events, 1.0, "record");
-  click(events, 4.0, "mark");   // 3 s into take 1: frame 90
-  click(events, 5.5, "mark");   // 4.5 s: frame 135
+  click(events, 4.0, "mark");  // 3 s into take 1: frame 90
+  click(events, 5.5, "mark");  // 4.5 s: frame 135
   click(events, 6.0, "record");
   click(events, 7.0, "record");
-  click(events, 9.5, "mark");   // 2.5 s into take 2: frame 75
+  click(events, 9.5, "mark");  // 2.5 s into take 2: frame 75
   click(events, 10.0, "record");
-  const auto r = run_scenario(dir, scenario(11, events), config_arg(dir, {{"take", {{"review_video", true}}}}));
+  const auto r = run_scenario(dir, scenario(11, events),
+                              config_arg(dir, {{"take", {{"review_video", true}}}}));
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
   EXPECT_NE(r.out.find("LED REC on"), std::string::npos);
   EXPECT_NE(r.out.find("state recording"), std::string::npos);
@@ -85,7 +86,8 @@ double max_bvh_error_m(const std::filesystem::path& take) {
     const std::string name = take_bvh_joint_name(static_cast<Joint>(j));
     bvh_index[static_cast<std::size_t>(j)] = -1;
     for (std::size_t b = 0; b < clip->joints.size(); ++b)
-      if (clip->joints[b].name == name) bvh_index[static_cast<std::size_t>(j)] = static_cast<int>(b);
+      if (clip->joints[b].name == name)
+        bvh_index[static_cast<std::size_t>(j)] = static_cast<int>(b);
     EXPECT_GE(bvh_index[static_cast<std::size_t>(j)], 0) << name;
   }
   double worst = 0;
@@ -95,7 +97,8 @@ double max_bvh_error_m(const std::filesystem::path& take) {
     for (int j = 0; j < kJointCount; ++j) {
       const int b = bvh_index[static_cast<std::size_t>(j)];
       if (b < 0) continue;
-      const Eigen::Vector3d want = (*rows)[static_cast<std::size_t>(f)].joints[static_cast<std::size_t>(j)].cast<double>();
+      const Eigen::Vector3d want =
+          (*rows)[static_cast<std::size_t>(f)].joints[static_cast<std::size_t>(j)].cast<double>();
       worst = std::max(worst, (world[static_cast<std::size_t>(b)] - want).norm());
     }
   }
@@ -118,7 +121,8 @@ TEST(BoxScenario, TakeBvhReadBackGivesTheThreeDJointsWithinAMillimetre) {
   ASSERT_TRUE(clip.ok());
   for (const auto& joint : clip->joints) {
     if (joint.name == "neck:end") {
-      EXPECT_NEAR(joint.offset.norm(), j["calibration"]["link_lengths_m"]["neck-head"].get<double>(), 1e-5);
+      EXPECT_NEAR(joint.offset.norm(),
+                  j["calibration"]["link_lengths_m"]["neck-head"].get<double>(), 1e-5);
     }
   }
 }
@@ -129,8 +133,8 @@ TEST(BoxScenario, KillHalfwayLeavesATakeTheNextStartRecovers) {
   click(events, 0.5, "record");  // a complete take first: recovery must not touch it
   click(events, 2.0, "record");
   click(events, 3.0, "record");
-  const auto r = run_scenario(dir, scenario(20, events, json::array({{{"t", 6.0}, {"kind", "kill"}}})),
-                              config_arg(dir));
+  const auto r = run_scenario(
+      dir, scenario(20, events, json::array({{{"t", 6.0}, {"kind", "kill"}}})), config_arg(dir));
   EXPECT_EQ(r.signal, 9) << r.out << r.err;
   auto t = takes(dir);
   ASSERT_EQ(t.size(), 2u);
@@ -170,8 +174,9 @@ TEST(BoxScenario, DiskFullStopsTheTakeCleanlyLightsFaultAndKeepsWhatWasWritten) 
   json events = json::array();
   click(events, 1.0, "record");
   click(events, 6.0, "record");  // ignored: the take already stopped
-  const auto r = run_scenario(dir, scenario(7, events, json::array({{{"t", 3.0}, {"kind", "disk_full"}}})),
-                              config_arg(dir));
+  const auto r =
+      run_scenario(dir, scenario(7, events, json::array({{{"t", 3.0}, {"kind", "disk_full"}}})),
+                   config_arg(dir));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("disk error"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("LED FAULT on"), std::string::npos) << r.out;
@@ -192,8 +197,9 @@ TEST(BoxScenario, CameraLossMidTakeFinishesTheTakeAndLightsFault) {
   const auto dir = scratch_dir();
   json events = json::array();
   click(events, 1.0, "record");
-  const auto r = run_scenario(dir, scenario(6, events, json::array({{{"t", 3.0}, {"kind", "camera_loss"}}})),
-                              config_arg(dir));
+  const auto r =
+      run_scenario(dir, scenario(6, events, json::array({{{"t", 3.0}, {"kind", "camera_loss"}}})),
+                   config_arg(dir));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("camera lost"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("LED FAULT on"), std::string::npos) << r.out;
@@ -296,7 +302,8 @@ TEST(BoxScenario, SigtermFinishesTheTakeInProgress) {
 TEST(BoxConfigFile, BadKeyIsRefusedWithItsName) {
   const auto dir = scratch_dir();
   write_text(dir / "bad.conf", R"({"camera": {"fsp": 30}})");
-  const auto r = run_scenario(dir, scenario(1, json::array()), "--config " + (dir / "bad.conf").string());
+  const auto r =
+      run_scenario(dir, scenario(1, json::array()), "--config " + (dir / "bad.conf").string());
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("unknown key \"camera.fsp\""), std::string::npos) << r.err;
   EXPECT_TRUE(takes(dir).empty());

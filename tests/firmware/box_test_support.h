@@ -1,8 +1,6 @@
 // Helpers for the box's end-to-end tests: scratch folders, scenario files, running mocapbox.
 #pragma once
 
-#include <sys/wait.h>
-
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +10,7 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <sys/wait.h>
 
 namespace mocap::firmware::testing {
 
@@ -68,8 +67,8 @@ struct RunResult {
 // Runs mocapbox with the arguments; stdout and stderr are captured in files in `dir`.
 inline RunResult run_box(const std::filesystem::path& dir, const std::string& args) {
   const auto out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string command = std::string(MOCAP_BOX_BINARY) + " " + args + " >" + out.string() +
-                              " 2>" + err.string();
+  const std::string command =
+      std::string(MOCAP_BOX_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string();
   const int status = std::system(command.c_str());
   RunResult r;
   // std::system runs the shell; a child killed by a signal shows as 128 + signal.
@@ -109,7 +108,8 @@ inline nlohmann::json take_json(const std::filesystem::path& take) {
 }
 
 // A config with the review video off (faster tests) unless asked.
-inline std::filesystem::path config_file(const std::filesystem::path& dir, nlohmann::json extra = {}) {
+inline std::filesystem::path config_file(const std::filesystem::path& dir,
+                                         nlohmann::json extra = {}) {
   nlohmann::json c = {{"take", {{"review_video", false}}}};
   if (!extra.is_null()) c.merge_patch(extra);
   const auto path = dir / "mocapbox.conf";

@@ -19,7 +19,8 @@ Joints2 project(const Joints3& p) {
 }
 
 TEST(Calibration, RecoversLinkLengthsAndAFirstPoseFromANoisyCalibrationPose) {
-  auto dancer = platform::SimDancer::from_bvh(testing::read_text(std::string(MOCAP_FIXTURES_DIR) + "/cmu_05_02.bvh"), {});
+  auto dancer = platform::SimDancer::from_bvh(
+      testing::read_text(std::string(MOCAP_FIXTURES_DIR) + "/cmu_05_02.bvh"), {});
   ASSERT_TRUE(dancer.ok()) << dancer.error();
   std::mt19937_64 rng(7);
   std::normal_distribution<float> noise(0.0f, 1.0f);
@@ -36,10 +37,12 @@ TEST(Calibration, RecoversLinkLengthsAndAFirstPoseFromANoisyCalibrationPose) {
 }
 
 TEST(Calibration, ADancingFirstFrameIsNoCalibration) {
-  auto dancer = platform::SimDancer::from_bvh(testing::read_text(std::string(MOCAP_FIXTURES_DIR) + "/cmu_05_02.bvh"), {});
+  auto dancer = platform::SimDancer::from_bvh(
+      testing::read_text(std::string(MOCAP_FIXTURES_DIR) + "/cmu_05_02.bvh"), {});
   ASSERT_TRUE(dancer.ok());
   std::vector<Joints2> window;
-  for (int f = 0; f < 30; ++f) window.push_back(project(dancer->pose_at(std::int64_t{f} * 33'333'333 + 5'000'000'000)));
+  for (int f = 0; f < 30; ++f)
+    window.push_back(project(dancer->pose_at(std::int64_t{f} * 33'333'333 + 5'000'000'000)));
   EXPECT_FALSE(looks_like_calibration_pose(window[0], BodyKind::full));
   EXPECT_FALSE(calibrate(window, BodyKind::full, 1.70).calibrated);
 }

@@ -43,18 +43,19 @@ TEST_P(ConfigErrors, NameTheKey) {
 
 INSTANTIATE_TEST_SUITE_P(
     Table, ConfigErrors,
-    ::testing::Values(BadCase{R"({"camera": {"fsp": 30}})", "unknown key \"camera.fsp\""},
-                      BadCase{R"({"colour": 1})", "unknown key \"colour\""},
-                      BadCase{R"({"camera": {"fps": 45}})", "camera.fps: must be 30 or 60"},
-                      BadCase{R"({"camera": {"fps": "30"}})", "camera.fps: must be a whole number"},
-                      BadCase{R"({"gpio": {"record_line": -1}})", "gpio.record_line: must be between"},
-                      BadCase{R"({"gpio": {"mark_line": 17}})", "gpio: the five lines must all be different"},
-                      BadCase{R"({"body": "legs"})", "body: must be upper or full"},
-                      BadCase{R"({"decoder": {"cost": "magic"}})", "decoder.cost: must be"},
-                      BadCase{R"({"take": {"flush_interval_s": 5}})", "take.flush_interval_s: must be between"},
-                      BadCase{R"({"take": 3})", "take: must be an object"},
-                      BadCase{R"([1, 2])", "expected a JSON object"},
-                      BadCase{R"({"camera": )", "not valid JSON"}));
+    ::testing::Values(
+        BadCase{R"({"camera": {"fsp": 30}})", "unknown key \"camera.fsp\""},
+        BadCase{R"({"colour": 1})", "unknown key \"colour\""},
+        BadCase{R"({"camera": {"fps": 45}})", "camera.fps: must be 30 or 60"},
+        BadCase{R"({"camera": {"fps": "30"}})", "camera.fps: must be a whole number"},
+        BadCase{R"({"gpio": {"record_line": -1}})", "gpio.record_line: must be between"},
+        BadCase{R"({"gpio": {"mark_line": 17}})", "gpio: the five lines must all be different"},
+        BadCase{R"({"body": "legs"})", "body: must be upper or full"},
+        BadCase{R"({"decoder": {"cost": "magic"}})", "decoder.cost: must be"},
+        BadCase{R"({"take": {"flush_interval_s": 5}})", "take.flush_interval_s: must be between"},
+        BadCase{R"({"take": 3})", "take: must be an object"},
+        BadCase{R"([1, 2])", "expected a JSON object"},
+        BadCase{R"({"camera": )", "not valid JSON"}));
 
 TEST(Config, MissingFileIsNamed) {
   auto c = load_config("/no/such/mocapbox.conf");

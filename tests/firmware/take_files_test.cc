@@ -16,7 +16,9 @@ TEST(TakeFiles, RowsReadBackAndATornLastLineIsSkipped) {
   confidence.fill(0.75f);
   for (int f = 0; f < 3; ++f) {
     Joints3 m{};
-    for (int j = 0; j < kJointCount; ++j) m[static_cast<std::size_t>(j)] = Eigen::Vector3f(0.01f * static_cast<float>(f), 0.1f * static_cast<float>(j), -0.2f);
+    for (int j = 0; j < kJointCount; ++j)
+      m[static_cast<std::size_t>(j)] =
+          Eigen::Vector3f(0.01f * static_cast<float>(f), 0.1f * static_cast<float>(j), -0.2f);
     const std::size_t n = format_joints3d_row(buf, f, f / 30.0, m, confidence, BodyKind::full);
     ASSERT_GT(n, 0u);
     text.append(buf.data(), n);

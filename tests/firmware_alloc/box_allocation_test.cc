@@ -16,9 +16,9 @@ using nlohmann::json;
 TEST(BoxAllocations, NoneWhileRecordingOrReadyAfterStartUp) {
   const auto dir = scratch_dir();
   json events = json::array();
-  click(events, 1.0, "record");   // frame 30; calibration decided at frame 60
+  click(events, 1.0, "record");  // frame 30; calibration decided at frame 60
   click(events, 4.0, "mark");
-  click(events, 9.0, "record");   // frame 270
+  click(events, 9.0, "record");  // frame 270
   write_text(dir / "s.json", scenario(12, events).dump());
   BoxConfig config;
   config.take.review_video = false;  // OpenCV's MJPG encoder allocates (on the writer thread)

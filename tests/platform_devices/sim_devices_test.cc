@@ -1,8 +1,8 @@
 // The simulated clock, buttons and camera: scripted, timestamped, with faults.
-#include <gtest/gtest.h>
-
 #include <fstream>
 #include <sstream>
+
+#include <gtest/gtest.h>
 
 #include "mocap/platform/sim_camera.h"
 #include "mocap/platform/sim_gpio.h"
@@ -19,7 +19,8 @@ std::string fixture(const char* name) {
 
 TEST(SimGpio, PlaysScriptedEdgesAsTimePassesAndRecordsLedChanges) {
   SimClock clock;
-  SimGpio gpio(clock, {{Button::mark, true, 2 * kNsPerSecond}, {Button::record, true, kNsPerSecond}}, 4);
+  SimGpio gpio(clock,
+               {{Button::mark, true, 2 * kNsPerSecond}, {Button::record, true, kNsPerSecond}}, 4);
   std::array<ButtonEdge, 8> edges{};
   EXPECT_EQ(*gpio.read_edges(edges), 0);
   clock.advance_to(kNsPerSecond);
@@ -35,7 +36,7 @@ TEST(SimGpio, PlaysScriptedEdgesAsTimePassesAndRecordsLedChanges) {
   EXPECT_EQ(gpio.led_log()[0].t_ns, 3 * kNsPerSecond);
   EXPECT_TRUE(gpio.led_log()[0].on);
   for (int i = 0; i < 4; ++i) ASSERT_TRUE(gpio.set_led(Led::fault, i % 2 == 0).ok());
-  EXPECT_EQ(gpio.led_log().size(), 4u);  // capacity
+  EXPECT_EQ(gpio.led_log().size(), 4u);      // capacity
   EXPECT_EQ(gpio.dropped_log_entries(), 2);  // counted, not silently lost
 }
 

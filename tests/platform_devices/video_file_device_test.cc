@@ -1,10 +1,10 @@
 // The video-file camera: clear errors for a missing file and for a file that is no video.
-#include "mocap/platform/video_file_camera.h"
-
 #include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
+
+#include "mocap/platform/video_file_camera.h"
 
 namespace mocap::platform {
 namespace {
@@ -12,7 +12,8 @@ namespace {
 TEST(VideoFileCamera, MissingFileIsNamed) {
   auto c = open_video_file("/no/such/video.avi");
   ASSERT_FALSE(c.ok());
-  EXPECT_NE(c.error().find("/no/such/video.avi: no such video file"), std::string::npos) << c.error();
+  EXPECT_NE(c.error().find("/no/such/video.avi: no such video file"), std::string::npos)
+      << c.error();
 }
 
 TEST(VideoFileCamera, TextFileIsNotAVideo) {

@@ -48,22 +48,27 @@ class CsvTruthSource final : public firmware::JointsSource {
       for (std::size_t c = 0; c < names.size(); ++c)
         if (names[c] == u) s.column_[static_cast<std::size_t>(j)] = static_cast<int>(c);
     }
-    if (s.column_[0] < 0) return Error{path + ": no head_u column: not a `mocap render --truth` CSV"};
-    s.body_ = s.column_[static_cast<std::size_t>(index(Joint::left_hip))] >= 0 ? BodyKind::full : BodyKind::upper;
+    if (s.column_[0] < 0)
+      return Error{path + ": no head_u column: not a `mocap render --truth` CSV"};
+    s.body_ = s.column_[static_cast<std::size_t>(index(Joint::left_hip))] >= 0 ? BodyKind::full
+                                                                               : BodyKind::upper;
     int row = 1;
     while (std::getline(in, line)) {
       ++row;
       std::vector<double> v;
       std::stringstream cells(line);
-      for (std::string cell; std::getline(cells, cell, ',');) v.push_back(std::strtod(cell.c_str(), nullptr));
+      for (std::string cell; std::getline(cells, cell, ',');)
+        v.push_back(std::strtod(cell.c_str(), nullptr));
       Frame f;
       for (int j = 0; j < joint_count(s.body_); ++j) {
         const int c = s.column_[static_cast<std::size_t>(j)];
         if (c < 0 || c + 2 >= static_cast<int>(v.size()))
           return Error{path + ": line " + std::to_string(row) + ": too few columns"};
-        f.joints[static_cast<std::size_t>(j)] = Eigen::Vector2f(static_cast<float>(v[static_cast<std::size_t>(c)]),
-                                                                static_cast<float>(v[static_cast<std::size_t>(c) + 1]));
-        f.confidence[static_cast<std::size_t>(j)] = v[static_cast<std::size_t>(c) + 2] > 0.5 ? 1.0f : 0.5f;
+        f.joints[static_cast<std::size_t>(j)] =
+            Eigen::Vector2f(static_cast<float>(v[static_cast<std::size_t>(c)]),
+                            static_cast<float>(v[static_cast<std::size_t>(c) + 1]));
+        f.confidence[static_cast<std::size_t>(j)] =
+            v[static_cast<std::size_t>(c) + 2] > 0.5 ? 1.0f : 0.5f;
       }
       s.frames_.push_back(f);
     }
@@ -99,7 +104,8 @@ class CsvTruthSource final : public firmware::JointsSource {
 void progress(long done, long total) {
   if (!::isatty(STDERR_FILENO)) return;
   constexpr int kWidth = 40;
-  const double share = total > 0 ? std::min(1.0, static_cast<double>(done) / static_cast<double>(total)) : 0.0;
+  const double share =
+      total > 0 ? std::min(1.0, static_cast<double>(done) / static_cast<double>(total)) : 0.0;
   const int filled = static_cast<int>(share * kWidth);
   std::fprintf(stderr, "\r[%.*s%*s] %3d%% frame %ld/%ld", filled,
                "########################################", kWidth - filled, "",
@@ -115,8 +121,9 @@ int run_process(const ProcessArgs& a) {
     config = *c;
   }
   if (a.truth.empty())
-    return fail("no tracker in this build yet (it comes with the tracking issue): give --truth CSV "
-                "(from `mocap render --truth`) to run the pipeline on a rendered video");
+    return fail(
+        "no tracker in this build yet (it comes with the tracking issue): give --truth CSV "
+        "(from `mocap render --truth`) to run the pipeline on a rendered video");
   auto source = CsvTruthSource::load(a.truth);
   if (!source) return fail(source.error());
   auto camera = platform::open_video_file(a.video);
@@ -166,8 +173,9 @@ int run_process(const ProcessArgs& a) {
                {"camera", (*camera)->name()},
                {"joints_source", source->name()},
                {"body", std::string(body_name(config.body))},
-               {"units", {{"joints2d", "px, u right, v down"},
-                          {"joints3d", "m, x right, y up, z toward the camera"}}},
+               {"units",
+                {{"joints2d", "px, u right, v down"},
+                 {"joints3d", "m, x right, y up, z toward the camera"}}},
                {"config", firmware::config_to_json(config)},
                {"calibration", {{"calibrated", false}, {"pending", true}}}};
   writer.open(std::move(start));
@@ -179,17 +187,20 @@ int run_process(const ProcessArgs& a) {
   auto emit = [&](int n) {
     for (int i = 0; i < n; ++i) {
       const auto& r = rows[static_cast<std::size_t>(i)];
-      writer.push_joints3d(r.frame, times[static_cast<std::size_t>(r.frame)], r.joints_m, r.confidence);
+      writer.push_joints3d(r.frame, times[static_cast<std::size_t>(r.frame)], r.joints_m,
+                           r.confidence);
     }
     if (!calibration_sent && pipeline.calibration_decided()) {
       calibration_sent = true;
       const auto& c = pipeline.calibration();
-      nlohmann::json j = {{"calibrated", c.calibrated}, {"pose_frames", c.pose_frames},
+      nlohmann::json j = {{"calibrated", c.calibrated},
+                          {"pose_frames", c.pose_frames},
                           {"window_frames", c.window_frames},
                           {"metres_per_pixel", pipeline.metres_per_pixel()}};
       if (c.calibrated) {
         for (int l = 0; l < link_count(config.body); ++l)
-          j["link_lengths_m"][link_name(l)] = c.lengths.px[static_cast<std::size_t>(l)] * pipeline.metres_per_pixel();
+          j["link_lengths_m"][link_name(l)] =
+              c.lengths.px[static_cast<std::size_t>(l)] * pipeline.metres_per_pixel();
       }
       writer.set_calibration(std::move(j));
     }
@@ -238,13 +249,15 @@ int run_process(const ProcessArgs& a) {
 Command add_process_command(CLI::App& app) {
   auto a = std::make_shared<ProcessArgs>();
   CLI::App* process = app.add_subcommand(
-      "process", "Run the box's pipeline on a recorded video and write a take (take.json, CSVs, BVH)");
+      "process",
+      "Run the box's pipeline on a recorded video and write a take (take.json, CSVs, BVH)");
   process->add_option("video", a->video, "Video file (any format OpenCV reads)")->required();
   process->add_option("--out", a->out, "Folder to write the take folder into")->required();
   process->add_option("--truth", a->truth,
                       "2D joints per frame from `mocap render --truth` (a stand-in until the "
                       "tracker lands)");
-  process->add_option("--config", a->config, "Box config file (decoder, calibration, take options)");
+  process->add_option("--config", a->config,
+                      "Box config file (decoder, calibration, take options)");
   process->add_flag("--no-video", a->no_video, "Do not write the review video");
   return {process, [a] { return run_process(*a); }};
 }

@@ -46,10 +46,10 @@ struct BoxHooks {
 };
 
 struct BoxStats {
-  std::int64_t frames = 0;           // frames processed
-  std::int64_t dropped = 0;          // frames the camera dropped
+  std::int64_t frames = 0;   // frames processed
+  std::int64_t dropped = 0;  // frames the camera dropped
   std::int64_t takes = 0;
-  double frame_us_mean = 0;          // processing time per frame (joints source, decoder, writer)
+  double frame_us_mean = 0;  // processing time per frame (joints source, decoder, writer)
   double frame_us_max = 0;
   std::int64_t writer_overruns = 0;
 };

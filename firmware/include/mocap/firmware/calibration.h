@@ -13,10 +13,10 @@ namespace mocap::firmware {
 
 struct Calibration {
   bool calibrated = false;
-  LinkLengths lengths{};    // px
-  Joints3 initial_pose{};   // the first frame: camera frame, px, z = 0, links at `lengths`
+  LinkLengths lengths{};   // px
+  Joints3 initial_pose{};  // the first frame: camera frame, px, z = 0, links at `lengths`
   double metres_per_pixel = 0;
-  int pose_frames = 0;      // frames of the window that looked like the calibration pose
+  int pose_frames = 0;  // frames of the window that looked like the calibration pose
   int window_frames = 0;
 };
 

@@ -56,9 +56,9 @@ struct TakeConfig {
 struct BoxConfig {
   std::string output_dir = "/var/lib/mocapbox/takes";
   BodyKind body = BodyKind::full;
-  double dancer_height_m = 1.70;  // sets the scale (metres per pixel) at calibration
+  double dancer_height_m = 1.70;      // sets the scale (metres per pixel) at calibration
   double metres_per_pixel = 0.00425;  // the scale of takes without calibration
-  std::string shutdown_command;   // run after a hold-to-shutdown, e.g. "sudo /sbin/poweroff"
+  std::string shutdown_command;       // run after a hold-to-shutdown, e.g. "sudo /sbin/poweroff"
   CameraConfig camera;
   GpioConfig gpio;
   DecoderOptions decoder;

@@ -11,10 +11,10 @@
 namespace mocap::firmware {
 
 struct TrackedFrame {
-  Joints2 joints{};                          // image px, u right, v down
+  Joints2 joints{};                             // image px, u right, v down
   std::array<float, kJointCount> confidence{};  // per joint, in [0, 1]
-  ImageEvidence evidence{};                  // depth order cues for the decoder
-  bool found = false;                        // a dancer is in view
+  ImageEvidence evidence{};                     // depth order cues for the decoder
+  bool found = false;                           // a dancer is in view
 };
 
 class JointsSource {

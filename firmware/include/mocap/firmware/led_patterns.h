@@ -10,8 +10,8 @@
 #pragma once
 
 #include <array>
-#include <cstdint>
 #include <climits>
+#include <cstdint>
 
 #include "mocap/firmware/state_machine.h"
 #include "mocap/platform/gpio.h"

@@ -36,7 +36,7 @@ struct ScenarioFault {
 };
 
 struct Scenario {
-  std::string bvh_path;  // resolved against the scenario's folder
+  std::string bvh_path;                                  // resolved against the scenario's folder
   std::vector<std::pair<std::string, std::string>> map;  // model joint -> BVH joint
   double duration = 0;
   std::vector<ScenarioEvent> events;

@@ -14,11 +14,11 @@ namespace mocap::firmware {
 
 struct SimRunOptions {
   std::string scenario_path;
-  std::string out_dir;          // overrides config.output_dir
-  bool report_memory = false;   // prints peak RSS now and then (simulated minutes)
+  std::string out_dir;         // overrides config.output_dir
+  bool report_memory = false;  // prints peak RSS now and then (simulated minutes)
   // Called with the box before it runs (tests: allocation counting).
   std::function<void(Box&)> before_run;
-  BoxHooks hooks;               // after_frame / log, for tests
+  BoxHooks hooks;  // after_frame / log, for tests
 };
 
 // Runs the scenario. Returns the exit status (0 when the scenario ends); errors in the scenario

@@ -40,9 +40,8 @@ inline constexpr const char* kMarkersHeader = "frame,t\n";
 std::size_t format_joints2d_row(std::span<char> buf, std::int64_t frame, double t,
                                 const Joints2& px, std::span<const float> confidence,
                                 BodyKind body);
-std::size_t format_joints3d_row(std::span<char> buf, std::int64_t frame, double t,
-                                const Joints3& m, std::span<const float> confidence,
-                                BodyKind body);
+std::size_t format_joints3d_row(std::span<char> buf, std::int64_t frame, double t, const Joints3& m,
+                                std::span<const float> confidence, BodyKind body);
 
 struct Joints3Row {
   std::int64_t frame = 0;

@@ -37,7 +37,7 @@ struct WriterOptions {
 
 // What the frame loop knows at the start of a take.
 struct TakeStart {
-  std::string dir;    // the take's folder (created by the writer)
+  std::string dir;     // the take's folder (created by the writer)
   nlohmann::json doc;  // take.json's fields known at the start
   BodyKind body = BodyKind::full;
   double fps = 30;
@@ -46,8 +46,8 @@ struct TakeStart {
 
 struct WriterStats {
   std::int64_t rows_written = 0;
-  std::int64_t ring_overruns = 0;   // items the frame loop could not queue (ring full)
-  std::int64_t video_dropped = 0;   // review frames skipped (all slots busy)
+  std::int64_t ring_overruns = 0;  // items the frame loop could not queue (ring full)
+  std::int64_t video_dropped = 0;  // review frames skipped (all slots busy)
   std::int64_t takes_closed = 0;
 };
 
@@ -91,7 +91,17 @@ class TakeWriter {
   std::int64_t lockstep_wait_ns() const { return lockstep_wait_ns_; }
 
  private:
-  enum class Kind : std::uint8_t { open, row2, row3, marker, video, calibration, flush, close, disk_full };
+  enum class Kind : std::uint8_t {
+    open,
+    row2,
+    row3,
+    marker,
+    video,
+    calibration,
+    flush,
+    close,
+    disk_full
+  };
   struct Item {
     Kind kind = Kind::flush;
     std::int64_t frame = 0;
@@ -149,7 +159,7 @@ class TakeWriter {
   std::array<char, 4096> line_{};
 
   std::atomic<bool> disk_failed_{false};
-  std::string disk_error_;  // under mutex_
+  std::string disk_error_;        // under mutex_
   std::string last_close_error_;  // under mutex_
   std::atomic<std::int64_t> rows_written_{0}, ring_overruns_{0}, video_dropped_{0};
   std::atomic<std::int64_t> takes_closed_{0};

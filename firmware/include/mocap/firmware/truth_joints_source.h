@@ -14,7 +14,9 @@ class TruthJointsSource final : public JointsSource {
  public:
   // `noise_px`: std. dev. of the noise per coordinate; `seed`: the noise's own generator.
   TruthJointsSource(const platform::SimCamera& camera, double noise_px, std::uint64_t seed)
-      : camera_(camera), noise_(0.0f, static_cast<float>(noise_px)), rng_(seed),
+      : camera_(camera),
+        noise_(0.0f, static_cast<float>(noise_px)),
+        rng_(seed),
         noisy_(noise_px > 0) {}
 
   void locate(const platform::FrameView& frame, TrackedFrame& out) override {

@@ -24,7 +24,7 @@ struct FrameView {
   int width = 0;
   int height = 0;
   std::array<const std::uint8_t*, 3> planes{};
-  std::array<int, 3> strides{};  // bytes per row of each plane
+  std::array<int, 3> strides{};   // bytes per row of each plane
   std::int64_t sequence = 0;      // the camera's frame counter; a gap means dropped frames
   std::int64_t timestamp_ns = 0;  // sensor timestamp, CLOCK_MONOTONIC
   int slot = -1;                  // the preallocated buffer it lives in

@@ -36,6 +36,8 @@ class SimClock final : public Clock {
 };
 
 inline double seconds(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
-inline std::int64_t to_ns(double s) { return static_cast<std::int64_t>(s * 1e9 + (s >= 0 ? 0.5 : -0.5)); }
+inline std::int64_t to_ns(double s) {
+  return static_cast<std::int64_t>(s * 1e9 + (s >= 0 ? 0.5 : -0.5));
+}
 
 }  // namespace mocap::platform

@@ -26,8 +26,8 @@ class Debouncer {
 
  private:
   std::int64_t window_ns_;
-  bool stable_ = false;   // debounced state
-  bool raw_ = false;      // last edge seen
+  bool stable_ = false;  // debounced state
+  bool raw_ = false;     // last edge seen
   std::int64_t locked_until_ = INT64_MIN;
   std::int64_t last_edge_ns_ = 0;
 };

@@ -17,7 +17,8 @@ struct LibcameraOptions {
   int height = 480;
   int fps = 30;
   int buffer_count = 6;
-  bool rotate_180 = false;  // camera mounted upside down  // requests in flight plus frames waiting for the processing thread
+  bool rotate_180 = false;  // camera mounted upside down  // requests in flight plus frames waiting
+                            // for the processing thread
 };
 
 // Starts libcamera's CameraManager, finds and configures the camera. Errors: no camera at all,

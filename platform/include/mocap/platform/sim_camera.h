@@ -6,8 +6,8 @@
 #pragma once
 
 #include <array>
-#include <memory>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -74,7 +74,8 @@ class SimCamera final : public Camera {
   // The dancer as the renderer's pose source (times in seconds).
   class DancerPoses final : public sim::PoseSource {
    public:
-    DancerPoses(const SimDancer& dancer, double duration_s) : dancer_(dancer), duration_(duration_s) {}
+    DancerPoses(const SimDancer& dancer, double duration_s)
+        : dancer_(dancer), duration_(duration_s) {}
     Joints3 pose_at(double t_s) const override { return dancer_.pose_at(to_ns(t_s)); }
     double duration_s() const override { return duration_; }
 

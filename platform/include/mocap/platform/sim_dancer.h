@@ -15,9 +15,9 @@
 namespace mocap::platform {
 
 struct SimDancerOptions {
-  double fps = 30;              // the camera's rate: the clip is resampled to it
-  double calibration_s = 1.2;   // how long the dancer holds the calibration pose
-  double blend_s = 0.3;         // from the calibration pose back into the dance
+  double fps = 30;             // the camera's rate: the clip is resampled to it
+  double calibration_s = 1.2;  // how long the dancer holds the calibration pose
+  double blend_s = 0.3;        // from the calibration pose back into the dance
   std::vector<std::pair<std::string, std::string>> map;  // model joint -> BVH joint overrides
 };
 
@@ -44,7 +44,7 @@ class SimDancer {
   double clip_time(std::int64_t t_ns, double& since_hold_end_s, bool& in_hold) const;
 
   SimDancerOptions options_;
-  std::vector<Joints3> frames_;  // the clip at options_.fps, camera frame, px
+  std::vector<Joints3> frames_;      // the clip at options_.fps, camera frame, px
   std::vector<std::int64_t> holds_;  // sorted calibration start times
   LinkLengths lengths_{};
   Joints3 t_pose_{};
