@@ -2,3 +2,4 @@
 # The simulation backend (a rendered dancer) is built everywhere, for tests and the host tools.
 # The device backends (camera, GPIO, clock) join here, each with its own add_subdirectory line.
 add_subdirectory(sim)
+add_subdirectory(devices)

@@ -1,0 +1,136 @@
+// The simulated camera (see sim_camera.h).
+#include "mocap/platform/sim_camera.h"
+
+#include <cmath>
+
+namespace mocap::platform {
+
+Result<std::unique_ptr<SimCamera>> SimCamera::create(SimClock& clock, const SimDancer& dancer,
+                                                     const SimCameraOptions& options,
+                                                     SimCameraFaults faults) {
+  std::unique_ptr<SimCamera> c(new SimCamera(clock, dancer, options, std::move(faults)));
+  sim::CameraOptions o;
+  o.width = options.width;
+  o.height = options.height;
+  o.fps = options.fps;
+  o.format = options.yuv420 ? sim::PixelFormat::yuv420 : sim::PixelFormat::bgr;
+  o.seed = options.seed;
+  // The scripted drops and stalls: sensor frames that never arrive (the sequence jumps).
+  for (std::int64_t s = 0, n = std::llround(24 * 3600 * options.fps); s < n; ++s) {
+    if (c->faults_.loss_ns >= 0 && c->frame_time_ns(s) >= c->faults_.loss_ns) break;
+    if (c->skipped(s)) o.sensor.drop_frames.push_back(s);
+    if (s > 0 && c->faults_.stalls.empty() && c->faults_.drops.empty()) break;
+  }
+  if (auto v = sim::validate(o); !v) return Error{"sim camera: " + v.error()};
+  auto camera = sim::SimulatedCamera::create(o, c->poses_);
+  if (!camera) return Error{"sim camera: " + camera.error()};
+  c->camera_ = std::make_unique<sim::SimulatedCamera>(std::move(*camera));
+  for (int i = 0; i < kSlots; ++i) {
+    c->images_[static_cast<std::size_t>(i)] = c->camera_->allocate_frame();
+    c->sim_truth_[static_cast<std::size_t>(i)] = c->camera_->allocate_truth();
+  }
+  return c;
+}
+
+SimCamera::SimCamera(SimClock& clock, const SimDancer& dancer, const SimCameraOptions& options,
+                     SimCameraFaults faults)
+    : clock_(clock),
+      dancer_(dancer),
+      options_(options),
+      fps_(options.fps),
+      faults_(std::move(faults)),
+      poses_(dancer, 1e9),
+      width_(options.width),
+      height_(options.height) {}
+
+Status SimCamera::start() {
+  started_ = true;
+  return Ok{};
+}
+
+std::int64_t SimCamera::frame_time_ns(std::int64_t sequence) const {
+  return static_cast<std::int64_t>(std::llround(static_cast<double>(sequence) * 1e9 / fps_));
+}
+
+bool SimCamera::skipped(std::int64_t sequence) const {
+  const std::int64_t t_ns = frame_time_ns(sequence);
+  for (const auto& s : faults_.stalls)
+    if (t_ns >= s.t_ns && t_ns < s.t_ns + s.duration_ns) return true;
+  for (const auto& d : faults_.drops) {
+    const std::int64_t first =
+        static_cast<std::int64_t>(std::ceil(static_cast<double>(d.t_ns) * 1e-9 * fps_ - 1e-6));
+    if (sequence >= first && sequence < first + d.count) return true;
+  }
+  return false;
+}
+
+FrameWait SimCamera::next_frame(FrameView& out, std::int64_t timeout_ns) {
+  const std::int64_t deadline = clock_.now_ns() + timeout_ns;
+  if (lost_ || !started_) {  // time goes on without frames
+    clock_.advance_to(deadline);
+    return FrameWait::lost;
+  }
+  for (;;) {
+    const std::int64_t t = frame_time_ns(next_sequence_);
+    if (faults_.loss_ns >= 0 && faults_.loss_ns <= t && faults_.loss_ns <= deadline) {
+      clock_.advance_to(faults_.loss_ns);
+      lost_ = true;
+      return FrameWait::lost;
+    }
+    if (t > deadline) {
+      clock_.advance_to(deadline);
+      return FrameWait::timeout;
+    }
+    if (skipped(next_sequence_)) {  // the sensor counted it, nobody got it
+      ++next_sequence_;
+      ++stats_.dropped;
+      continue;
+    }
+    const int slot = next_slot_;
+    if (busy_[static_cast<std::size_t>(slot)]) {  // a caller bug: every slot is held
+      lost_ = true;
+      return FrameWait::lost;
+    }
+    clock_.advance_to(t);
+    cv::Mat& image = images_[static_cast<std::size_t>(slot)];
+    sim::FrameTruth& st = sim_truth_[static_cast<std::size_t>(slot)];
+    // The renderer skips the same dropped frames, so it delivers this one.
+    if (auto s = camera_->capture(image, st); !s || st.sequence != next_sequence_) {
+      lost_ = true;
+      return FrameWait::lost;
+    }
+    next_slot_ = (next_slot_ + 1) % kSlots;
+    SimTruth& truth = truth_[static_cast<std::size_t>(slot)];
+    truth.sequence = next_sequence_;
+    truth.joints3 = st.joints3;
+    truth.joints2 = st.joints2;
+    truth.calibrating = dancer_.calibrating_at(t);
+    busy_[static_cast<std::size_t>(slot)] = true;
+    out = FrameView{};
+    out.width = width_;
+    out.height = height_;
+    out.planes[0] = image.data;
+    if (options_.yuv420) {
+      out.format = PixelFormat::yuv420;
+      out.planes[1] = image.data + width_ * height_;
+      out.planes[2] = out.planes[1] + width_ * height_ / 4;
+      out.strides = {width_, width_ / 2, width_ / 2};
+    } else {
+      out.format = PixelFormat::bgr24;
+      out.strides[0] = static_cast<int>(image.step[0]);
+    }
+    out.sequence = next_sequence_++;
+    out.timestamp_ns = t;
+    out.slot = slot;
+    ++stats_.delivered;
+    return FrameWait::frame;
+  }
+}
+
+void SimCamera::release(const FrameView& frame) {
+  if (frame.slot >= 0 && frame.slot < kSlots) busy_[static_cast<std::size_t>(frame.slot)] = false;
+}
+
+std::string SimCamera::error() const { return lost_ ? "sim camera: lost (scripted fault)" : ""; }
+
+}  // namespace mocap::platform

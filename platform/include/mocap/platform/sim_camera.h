@@ -1,0 +1,112 @@
+// The simulated camera as the box sees a camera: the renderer's camera (mocap_sim,
+// platform/sim: the dancer as solids in a rehearsal hall, sensor noise, blur, lighting drift)
+// filming the simulated dancer, in simulated time (it owns the time: each frame moves the
+// SimClock to its timestamp), with the scenario's camera faults, and each frame's true joints for
+// tests and for the stand-in joint source (TruthJointsSource).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "mocap/core/body_model.h"
+#include "mocap/platform/camera.h"
+#include "mocap/platform/clock.h"
+#include "mocap/platform/sim_dancer.h"
+#include "mocap/sim/simulated_camera.h"
+
+namespace mocap::platform {
+
+struct SimCameraFaults {
+  struct Stall {
+    std::int64_t t_ns = 0;
+    std::int64_t duration_ns = 0;
+  };
+  struct Drop {
+    std::int64_t t_ns = 0;
+    int count = 0;
+  };
+  std::vector<Stall> stalls;  // no frames for a while (the sensor keeps counting)
+  std::vector<Drop> drops;    // `count` frames from t never arrive
+  std::int64_t loss_ns = -1;  // the camera disappears at this time (-1: never)
+};
+
+struct SimCameraOptions {
+  double fps = 30;
+  int width = 640;
+  int height = 480;
+  bool yuv420 = false;     // I420 as libcamera gives, else BGR
+  std::uint64_t seed = 1;  // the sensor's noise and drift
+};
+
+struct SimTruth {
+  std::int64_t sequence = -1;
+  Joints3 joints3{};  // camera frame, px
+  Joints2 joints2{};  // image px, noise-free
+  bool calibrating = false;
+};
+
+class SimCamera final : public Camera {
+ public:
+  // Allocates its frame slots here. Errors: options the renderer refuses.
+  static Result<std::unique_ptr<SimCamera>> create(SimClock& clock, const SimDancer& dancer,
+                                                   const SimCameraOptions& options,
+                                                   SimCameraFaults faults);
+
+  Status start() override;
+  void stop() override {}
+  // Moves the clock to the next frame's time (or to the deadline, or to the loss), renders it.
+  FrameWait next_frame(FrameView& out, std::int64_t timeout_ns) override;
+  void release(const FrameView& frame) override;
+  CameraStats stats() const override { return stats_; }
+  std::string error() const override;
+  std::string name() const override { return "sim (mocap_sim renderer)"; }
+
+  // Truth of the frame in `slot` (as returned by next_frame). Allocates nothing.
+  const SimTruth& truth(int slot) const { return truth_[static_cast<std::size_t>(slot)]; }
+  std::int64_t frame_time_ns(std::int64_t sequence) const;
+
+ private:
+  // The dancer as the renderer's pose source (times in seconds).
+  class DancerPoses final : public sim::PoseSource {
+   public:
+    DancerPoses(const SimDancer& dancer, double duration_s)
+        : dancer_(dancer), duration_(duration_s) {}
+    Joints3 pose_at(double t_s) const override { return dancer_.pose_at(to_ns(t_s)); }
+    double duration_s() const override { return duration_; }
+
+   private:
+    const SimDancer& dancer_;
+    double duration_;
+  };
+
+  SimCamera(SimClock& clock, const SimDancer& dancer, const SimCameraOptions& options,
+            SimCameraFaults faults);
+  bool skipped(std::int64_t sequence) const;
+
+  static constexpr int kSlots = 3;
+  SimClock& clock_;
+  const SimDancer& dancer_;
+  SimCameraOptions options_;
+  double fps_;
+  SimCameraFaults faults_;
+  DancerPoses poses_;
+  std::unique_ptr<sim::SimulatedCamera> camera_;
+  int width_;
+  int height_;
+  std::array<sim::FrameTruth, kSlots> sim_truth_;
+  bool started_ = false;
+  bool lost_ = false;
+  std::int64_t next_sequence_ = 0;
+  int next_slot_ = 0;
+  std::array<bool, kSlots> busy_{};
+  std::array<cv::Mat, kSlots> images_;
+  std::array<SimTruth, kSlots> truth_{};
+  CameraStats stats_{};
+};
+
+}  // namespace mocap::platform
