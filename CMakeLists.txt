@@ -10,6 +10,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(MOCAP_WERROR "Treat warnings in the project's own code as errors" ON)
 option(MOCAP_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(MOCAP_BUILD_BENCHMARKS "Build the Google Benchmark suites" ON)
+option(MOCAP_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang; preset fuzz)" OFF)
 
 # Rebuilds of several checkouts share one compiler cache when ccache is installed (optional).
 find_program(MOCAP_CCACHE ccache)
@@ -43,3 +44,9 @@ if(MOCAP_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(tests/bench)
 endif()
+if(MOCAP_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
+
+# The Debian package (CPack DEB): whatever the install rules above put in place.
+include(cmake/Packaging.cmake)

@@ -1,50 +1,19 @@
-# Cross toolchain for 64-bit Raspberry Pi 4/5 class boards with Debian's aarch64-linux-gnu-g++.
+# Cross toolchain for 64-bit Raspberry Pi OS (Pi 4/5 class boards) with Debian's aarch64-linux-gnu-g++
+# (crossbuild-essential-arm64). The presets use it (`cmake --preset aarch64-release`); by hand:
 #
+#   scripts/make-sysroot arm64 build/sysroot/arm64
 #   cmake -S . -B build/pi64 -G Ninja -DCMAKE_TOOLCHAIN_FILE=toolchains/aarch64-linux-gnu.cmake \
-#         -DMOCAP_CPU_TUNE=cortex-a76
+#         -DMOCAP_SYSROOT=$PWD/build/sysroot/arm64 -DMOCAP_CPU_TUNE=cortex-a76
 #
-# Libraries come from Debian multiarch (`apt-get install libopencv-dev:arm64 ...`), or from a copy
-# of the board's root file system given as MOCAP_SYSROOT.
-set(CMAKE_SYSTEM_NAME Linux)
+# MOCAP_CPU_TUNE: cortex-a72 (Pi 4) or cortex-a76 (Pi 5) tunes for that core; binaries built so may
+# not run on the other board. Empty (the default, and the Debian package) targets any armv8-a.
 set(CMAKE_SYSTEM_PROCESSOR aarch64)
 set(MOCAP_CROSS_TRIPLE aarch64-linux-gnu)
-
-set(MOCAP_CPU_TUNE "" CACHE STRING
-    "-mcpu value: cortex-a72 (Pi 4), cortex-a76 (Pi 5); empty for generic armv8-a")
-set(MOCAP_SYSROOT "" CACHE PATH "Copy of the target root file system; empty uses Debian multiarch")
-# try_compile projects see only these of our cache variables.
-list(APPEND CMAKE_TRY_COMPILE_PLATFORM_VARIABLES MOCAP_CPU_TUNE MOCAP_SYSROOT)
-
-set(CMAKE_C_COMPILER ${MOCAP_CROSS_TRIPLE}-gcc)
-set(CMAKE_CXX_COMPILER ${MOCAP_CROSS_TRIPLE}-g++)
-set(CMAKE_LIBRARY_ARCHITECTURE ${MOCAP_CROSS_TRIPLE})
+set(MOCAP_QEMU_NAME qemu-aarch64)
+include(${CMAKE_CURRENT_LIST_DIR}/cross-common.cmake)
 
 if(MOCAP_CPU_TUNE)
   # set, not append: CMake reads a toolchain file more than once.
   set(CMAKE_C_FLAGS_INIT "-mcpu=${MOCAP_CPU_TUNE}")
   set(CMAKE_CXX_FLAGS_INIT "-mcpu=${MOCAP_CPU_TUNE}")
-endif()
-
-if(MOCAP_SYSROOT)
-  set(CMAKE_SYSROOT ${MOCAP_SYSROOT})
-  set(CMAKE_FIND_ROOT_PATH ${MOCAP_SYSROOT})
-  set(ENV{PKG_CONFIG_SYSROOT_DIR} ${MOCAP_SYSROOT})
-  set(_mocap_pc "${MOCAP_SYSROOT}/usr/lib/${MOCAP_CROSS_TRIPLE}/pkgconfig")
-  set(ENV{PKG_CONFIG_LIBDIR} "${_mocap_pc}:${MOCAP_SYSROOT}/usr/share/pkgconfig")
-else()
-  # Multiarch: target libraries sit in /usr/lib/<triple>, which CMake searches through
-  # CMAKE_LIBRARY_ARCHITECTURE; the host's /usr/lib/x86_64-linux-gnu is not.
-  set(CMAKE_FIND_ROOT_PATH /usr/${MOCAP_CROSS_TRIPLE} /)
-  set(ENV{PKG_CONFIG_LIBDIR} "/usr/lib/${MOCAP_CROSS_TRIPLE}/pkgconfig:/usr/share/pkgconfig")
-endif()
-# Programs (code generators, protoc, ...) run on the host; everything else comes from the target.
-set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
-set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)
-set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE ONLY)
-set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE ONLY)
-
-# Lets ctest and gtest_discover_tests run target binaries on the host under user-mode QEMU.
-find_program(MOCAP_QEMU NAMES qemu-aarch64 qemu-aarch64-static NO_CMAKE_FIND_ROOT_PATH)
-if(MOCAP_QEMU)
-  set(CMAKE_CROSSCOMPILING_EMULATOR ${MOCAP_QEMU} -L /usr/${MOCAP_CROSS_TRIPLE})
 endif()
