@@ -46,6 +46,13 @@ set(seeds ${CMAKE_CURRENT_SOURCE_DIR}/seeds)
 mocap_fuzz_target(bvh SOURCES bvh_fuzz.cc LIBS mocap_core
                   SEEDS ${fixtures}/*.bvh ${seeds}/bvh/* DICT bvh.dict MAX_LEN 16384)
 
+# Skeleton map files (mocap eval --map): JSON names applied to the CMU 131_01 skeleton.
+mocap_fuzz_target(skeleton_map SOURCES skeleton_map_fuzz.cc
+                  LIBS mocap_core nlohmann_json::nlohmann_json
+                  SEEDS ${seeds}/skeleton_map/* DICT skeleton_map.dict MAX_LEN 4096)
+target_compile_definitions(skeleton_map_fuzz PRIVATE
+                           MOCAP_FUZZ_CLIP="${fixtures}/cmu_131_01_excerpt.bvh")
+
 # Parsers still to come (issues 4 and 5) are added the same way, e.g.
 #   mocap_fuzz_target(config SOURCES config_fuzz.cc LIBS mocap_firmware SEEDS ${seeds}/config/*)
 
