@@ -53,6 +53,10 @@ mocap_fuzz_target(skeleton_map SOURCES skeleton_map_fuzz.cc
 target_compile_definitions(skeleton_map_fuzz PRIVATE
                            MOCAP_FUZZ_CLIP="${fixtures}/cmu_131_01_excerpt.bvh")
 
+# Pose prior files (share/mocapbox/prior/*.bin, mocap eval --prior): parse, round trip, cost.
+mocap_fuzz_target(pose_prior SOURCES pose_prior_fuzz.cc LIBS mocap_core
+                  SEEDS ${PROJECT_SOURCE_DIR}/data/prior/*.bin ${seeds}/pose_prior/* MAX_LEN 65536)
+
 # Parsers still to come (issues 4 and 5) are added the same way, e.g.
 #   mocap_fuzz_target(config SOURCES config_fuzz.cc LIBS mocap_firmware SEEDS ${seeds}/config/*)
 

@@ -255,6 +255,12 @@ Result<PosePrior> PosePrior::parse(std::span<const std::uint8_t> bytes) {
   if (terms != kPriorTerms)
     return Error{"pose prior: wrong shape: " + std::to_string(terms) + " terms (expected " +
                  std::to_string(kPriorTerms) + ")"};
+  // Reserved for a later version: zero, so that a file the writer did not make is not taken as one
+  // (found by fuzz/pose_prior_fuzz.cc: such a file parsed and serialized to different bytes).
+  const auto reserved = read_le<std::uint32_t>(bytes, 20);
+  if (reserved != 0)
+    return Error{"pose prior: corrupt header (reserved field is " + std::to_string(reserved) +
+                 ", expected 0)"};
   CubeMap cube{static_cast<int>(n)};
   const std::size_t values = static_cast<std::size_t>(terms) * static_cast<std::size_t>(cube.bins());
   const std::size_t expected = kHeaderBytes + 4 * values + 8;
