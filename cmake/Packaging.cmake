@@ -64,9 +64,15 @@ if(MOCAP_BUILD_TESTS)
   if(TARGET mocapbox)
     set(require_service --require-service)
   endif()
+  set(check_deb bash ${PROJECT_SOURCE_DIR}/tests/package/check_deb.sh)
   add_test(NAME package.deb_installs
-           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/package/check_deb.sh ${require_service}
-                   ${MOCAP_TEST_DEB} ${MOCAP_DEB_ARCH} ${CMAKE_CROSSCOMPILING_EMULATOR})
+           COMMAND ${check_deb} --only package ${MOCAP_TEST_DEB} ${MOCAP_DEB_ARCH}
+                   ${CMAKE_CROSSCOMPILING_EMULATOR})
+  # Skipped (not passed) while the build has no firmware target and so no unit.
+  add_test(NAME package.deb_service_files
+           COMMAND ${check_deb} --only service ${require_service} ${MOCAP_TEST_DEB}
+                   ${MOCAP_DEB_ARCH} ${CMAKE_CROSSCOMPILING_EMULATOR})
   set_tests_properties(package.deb_builds PROPERTIES FIXTURES_SETUP deb)
-  set_tests_properties(package.deb_installs PROPERTIES FIXTURES_REQUIRED deb SKIP_RETURN_CODE 77)
+  set_tests_properties(package.deb_installs package.deb_service_files
+                       PROPERTIES FIXTURES_REQUIRED deb SKIP_RETURN_CODE 77)
 endif()

@@ -3,18 +3,26 @@
 # package is unpacked (dpkg-deb -x), that every file lands where the systemd unit and the tools
 # expect it and the binaries run from there.
 #
-#   check_deb.sh [--require-service] DEB ARCH [EMULATOR ARGS...]   (EMULATOR: qemu, cross builds)
+#   check_deb.sh [--only package|service] [--require-service] DEB ARCH [EMULATOR ARGS...]
+#                (EMULATOR: qemu, for a cross-built package)
 #
+# package: control fields, maintainer scripts, conffiles, the tools and data, the postinst;
+# service: the systemd unit and what it names. Both by default.
 # Exit 0 when all checks pass; prints each failed check (all of them) and exits 1 otherwise.
 # Without --require-service (a build without the firmware), a package with no systemd unit has
 # the service checks skipped: exit 77 (ctest SKIP_RETURN_CODE) when all other checks pass.
 set -uo pipefail
 
+parts=package,service
 require_service=0
-if [[ ${1:-} == --require-service ]]; then
-  require_service=1
-  shift
-fi
+while [[ ${1:-} == --* ]]; do
+  case $1 in
+    --only) parts=${2:?--only takes package or service}; shift 2 ;;
+    --require-service) require_service=1; shift ;;
+    *) echo "check_deb: unknown option $1" >&2; exit 2 ;;
+  esac
+done
+want() { [[ ,${parts}, == *,$1,* ]]; }
 
 deb=${1:?usage: check_deb.sh DEB ARCH [EMULATOR...]}
 arch=${2:?usage: check_deb.sh DEB ARCH [EMULATOR...]}
@@ -35,6 +43,9 @@ dpkg-deb -x "${deb}" "${root}" || { echo "FAIL: dpkg-deb -x ${deb}"; exit 1; }
 dpkg-deb -e "${deb}" "${ctrl}" || { echo "FAIL: dpkg-deb -e ${deb}"; exit 1; }
 field() { dpkg-deb -f "${deb}" "$1"; }
 
+run() { "${emulator[@]}" "$@" >/dev/null; }
+
+if want package; then
 # --- control ---------------------------------------------------------------------------------
 check "Package is mocapbox" test "$(field Package)" = mocapbox
 check "Architecture is ${arch}" test "$(field Architecture)" = "${arch}"
@@ -51,7 +62,6 @@ while IFS= read -r f; do
 done < <(find "${root}/etc" -type f 2>/dev/null)
 
 # --- the host tools -----------------------------------------------------------------------------
-run() { "${emulator[@]}" "$@" >/dev/null; }
 check "usr/bin/mocap is executable" test -x "${root}/usr/bin/mocap"
 check "usr/bin/mocap --help runs from the unpacked root" run "${root}/usr/bin/mocap" --help
 # mocap looks for its default clip beside itself, in ../share/mocapbox/clips.
@@ -81,10 +91,13 @@ check "postinst adds mocapbox to gpio" grep -qxF 'adduser mocapbox gpio' "${log}
 check "postinst enables mocapbox.service" \
   grep -qE '^deb-systemd-helper (enable|update-state) mocapbox.service$' "${log}"
 
+fi
+
+skipped=0
+if want service; then
 # --- the service: its unit, and what the unit names ---------------------------------------------
 mapfile -t units < <(find "${root}/usr/lib/systemd/system" "${root}/lib/systemd/system" \
                        -name '*.service' 2>/dev/null)
-skipped=0
 if ((${#units[@]} == 0)); then
   if ((require_service)); then
     fail "no systemd unit in the package (the firmware installs lib/systemd/system/mocapbox.service)"
@@ -125,6 +138,7 @@ for unit in "${units[@]}"; do
       bash -c '! grep -qiE "unknown (key|section|lvalue)|invalid|failed to parse" <<<"$1"' _ "${verify}"
   fi
 done
+fi
 
 if ((failures)); then
   echo "check_deb: ${failures} check(s) failed for ${deb}"
