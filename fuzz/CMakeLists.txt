@@ -57,6 +57,10 @@ target_compile_definitions(skeleton_map_fuzz PRIVATE
 mocap_fuzz_target(pose_prior SOURCES pose_prior_fuzz.cc LIBS mocap_core
                   SEEDS ${PROJECT_SOURCE_DIR}/data/prior/*.bin ${seeds}/pose_prior/* MAX_LEN 65536)
 
+# Skin samples (mocap skin-eval --csv, skin-train) and skin model files (--model), by first byte.
+mocap_fuzz_target(skin SOURCES skin_fuzz.cc LIBS mocap_core
+                  SEEDS ${seeds}/skin_samples/* MAX_LEN 16384)
+
 # Parsers still to come (issues 4 and 5) are added the same way, e.g.
 #   mocap_fuzz_target(config SOURCES config_fuzz.cc LIBS mocap_firmware SEEDS ${seeds}/config/*)
 
