@@ -76,3 +76,9 @@ add_test(NAME mocap_cli.skin_eval_bad_model_fails COMMAND mocap skin-eval --csv 
 set_tests_properties(mocap_cli.skin_eval_bad_model_fails PROPERTIES PASS_REGULAR_EXPRESSION "not a mocap skin model")
 add_test(NAME mocap_cli.track_eval_on_fixture COMMAND mocap track-eval --bvh ${MOCAP_FIXTURES_DIR}/cmu_05_02_excerpt.bvh --frames 20 --json)
 set_tests_properties(mocap_cli.track_eval_on_fixture PROPERTIES PASS_REGULAR_EXPRESSION "\"error_px_mean\"")
+# End to end through the decoder twice (without and with the image's depth evidence), with priors.
+# Plain regexes: CMake's matcher backtracks badly on alternations over long output.
+add_test(NAME mocap_cli.track_eval_with_evidence COMMAND mocap track-eval --bvh ${MOCAP_FIXTURES_DIR}/cmu_05_02_excerpt.bvh --frames 20 --prior ${PROJECT_SOURCE_DIR}/data/prior/cmu_pose_prior.bin --anatomy --json)
+set_tests_properties(mocap_cli.track_eval_with_evidence PROPERTIES PASS_REGULAR_EXPRESSION "\"unary_costs\": 2,\n  \"with_evidence\": {\n    \"body\": \"upper\"")
+add_test(NAME mocap_cli.track_eval_without_evidence COMMAND mocap track-eval --bvh ${MOCAP_FIXTURES_DIR}/cmu_05_02_excerpt.bvh --frames 20 --json)
+set_tests_properties(mocap_cli.track_eval_without_evidence PROPERTIES PASS_REGULAR_EXPRESSION "\"without_evidence\": {\n    \"body\": \"upper\"")

@@ -94,7 +94,12 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
   dc.lag = options.lag;
   dc.fps = static_cast<float>(scene->fps);
   dc.noise_px = 2.0f;
-  FlipDecoder decoder(dc);
+  // The same tracked joints through two decoders: without the image's depth evidence and with it.
+  FlipDecoder decoder(dc), decoder_ev(dc);
+  for (const UnaryCost* u : options.unary_costs) {
+    decoder.add_unary_cost(u);
+    decoder_ev.add_unary_cost(u);
+  }
 
   cv::Mat background(tc.height, tc.width, CV_8UC3), bgr(tc.height, tc.width, CV_8UC3), yuv;
   const auto view_of = [&](const cv::Mat& m) {
@@ -138,7 +143,7 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
   int found = 0, cues = 0, cues_right = 0, outliers = 0, predicted_joint_frames = 0;
   double cue_conf_right = 0, cue_conf = 0;
   double track_us = 0;
-  MetricsAccumulator metrics(body, scene->mm_per_px);
+  MetricsAccumulator metrics(body, scene->mm_per_px), metrics_ev(body, scene->mm_per_px);
   std::vector<tracking::TrackedFrame> raw(frames);
   const auto score_smoothed = [&](const tracking::TrackedFrame& s) {
     const auto i = static_cast<std::size_t>(s.frame);
@@ -147,8 +152,10 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
       err_smooth[static_cast<std::size_t>(k)].push_back(
           (s.joints.joints[static_cast<std::size_t>(k)] - image_of(truth3[i][static_cast<std::size_t>(k)])).norm());
     PoseEstimate pose;
-    if (decoder.push(s.joints.joints, pose))
+    if (decoder.push(s.joints.joints, nullptr, pose))
       metrics.add(truth3[static_cast<std::size_t>(pose.frame)], pose.joints);
+    if (decoder_ev.push(s.joints.joints, &s.evidence, pose))
+      metrics_ev.add(truth3[static_cast<std::size_t>(pose.frame)], pose.joints);
   };
   tracking::TrackedFrame smooth;
   std::ofstream trace;
@@ -177,6 +184,7 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
     track_us += std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
     if (i == 0 && options.init == InitMode::truth) {
       decoder.set_initial_pose(truth3[0]);
+      decoder_ev.set_initial_pose(truth3[0]);
       Joints2 truth2;
       for (int k = 0; k < kJointCount; ++k)
         truth2[static_cast<std::size_t>(k)] = image_of(truth3[0][static_cast<std::size_t>(k)]);
@@ -214,6 +222,7 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
   while (smoother.flush(smooth)) score_smoothed(smooth);
   PoseEstimate pose;
   while (decoder.flush(pose)) metrics.add(truth3[static_cast<std::size_t>(pose.frame)], pose.joints);
+  while (decoder_ev.flush(pose)) metrics_ev.add(truth3[static_cast<std::size_t>(pose.frame)], pose.joints);
 
   nlohmann::json j = error_json(err_smooth, body);
   j["raw"] = error_json(err_raw, body);
@@ -251,7 +260,8 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
   j["mpjpe_mm"] = m.mpjpe_mm;
   j["flip_accuracy"] = m.flip_accuracy;
   j["without_evidence"] = to_json(m, body);
-  j["with_evidence"] = nullptr;  // the decoder has no evidence input yet (issue 3)
+  j["with_evidence"] = to_json(metrics_ev.summary(), body);
+  j["unary_costs"] = options.unary_costs.size();
   return j;
 }
 

@@ -36,6 +36,8 @@ struct TrackEvalOptions {
   std::string snapshot_path;  // PNG of one tracked frame (blobs, ellipses, stick figure)
   int snapshot_frame = 0;
   std::string trace_path;     // CSV per frame: part states and raw joint errors (diagnosis)
+  // Pose costs (priors) added to both decoders; not owned, must outlive the run.
+  std::vector<const UnaryCost*> unary_costs;
 };
 
 Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking::SkinModel& skin,
