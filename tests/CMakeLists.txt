@@ -98,3 +98,10 @@ set_tests_properties(mocap_cli.process_writes_a_take PROPERTIES FIXTURES_REQUIRE
 add_test(NAME mocap_cli.process_without_tracker_says_so COMMAND mocap process ${CMAKE_BINARY_DIR}/process-test.avi --out ${CMAKE_BINARY_DIR}/process-out2)
 set_tests_properties(mocap_cli.process_without_tracker_says_so PROPERTIES FIXTURES_REQUIRED process_input
                      WILL_FAIL TRUE)
+
+# End to end through the decoder twice (without and with the image's depth evidence), with priors.
+# Plain regexes: CMake's matcher backtracks badly on alternations over long output.
+add_test(NAME mocap_cli.track_eval_with_evidence COMMAND mocap track-eval --bvh ${MOCAP_FIXTURES_DIR}/cmu_05_02_excerpt.bvh --frames 20 --prior ${PROJECT_SOURCE_DIR}/data/prior/cmu_pose_prior.bin --anatomy --json)
+set_tests_properties(mocap_cli.track_eval_with_evidence PROPERTIES PASS_REGULAR_EXPRESSION "\"unary_costs\": 2,\n  \"with_evidence\": {\n    \"body\": \"upper\"")
+add_test(NAME mocap_cli.track_eval_without_evidence COMMAND mocap track-eval --bvh ${MOCAP_FIXTURES_DIR}/cmu_05_02_excerpt.bvh --frames 20 --json)
+set_tests_properties(mocap_cli.track_eval_without_evidence PROPERTIES PASS_REGULAR_EXPRESSION "\"without_evidence\": {\n    \"body\": \"upper\"")
