@@ -8,7 +8,9 @@ target_include_directories(mocap_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_link_libraries(mocap_firmware PUBLIC mocap_core mocap_platform nlohmann_json::nlohmann_json
                       opencv_core PRIVATE opencv_imgproc opencv_videoio mocap_warnings)
 target_include_directories(mocap_firmware SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_compile_definitions(mocap_firmware PRIVATE MOCAP_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(mocap_firmware PRIVATE MOCAP_VERSION="${PROJECT_VERSION}"
+                           MOCAP_INSTALL_DATA_DIR="${CMAKE_INSTALL_PREFIX}/share/mocapbox"
+                           MOCAP_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 add_library(mocap_firmware_sim STATIC src/sim_box.cc)
 target_link_libraries(mocap_firmware_sim PUBLIC mocap_firmware mocap_sim_camera PRIVATE mocap_warnings)
@@ -21,3 +23,5 @@ target_link_libraries(mocapbox PRIVATE mocap_firmware_sim mocap_libcamera mocap_
 install(TARGETS mocapbox RUNTIME DESTINATION bin)
 install(FILES mocapbox.service DESTINATION lib/systemd/system)
 install(FILES mocapbox.conf DESTINATION etc/mocapbox)
+install(FILES ${PROJECT_SOURCE_DIR}/data/skin/default.skin DESTINATION share/mocapbox/skin)
+install(FILES ${PROJECT_SOURCE_DIR}/data/prior/cmu_pose_prior.bin DESTINATION share/mocapbox/prior)

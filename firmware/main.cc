@@ -9,9 +9,11 @@
 #include <CLI/CLI.hpp>
 
 #include "mocap/firmware/box.h"
+#include "mocap/firmware/box_models.h"
 #include "mocap/firmware/config.h"
 #include "mocap/firmware/recovery.h"
 #include "mocap/firmware/sim_box.h"
+#include "mocap/firmware/tracker_joints_source.h"
 #include "mocap/platform/clock.h"
 #include "mocap/platform/gpiod_gpio.h"
 #include "mocap/platform/libcamera_camera.h"
@@ -58,11 +60,11 @@ int run_board(const mocap::firmware::BoxConfig& config) {
   co.rotate_180 = config.camera.rotate_180;
   auto camera = platform::open_libcamera(co);
 
-  // The tracker (frames -> 2D joints) comes with the tracking issue; until it lands the board
-  // cannot find the dancer in its frames, and says so instead of recording nothing.
-  firmware::JointsSource* joints = nullptr;
-  if (camera && !joints)
-    return fail("this build has no tracker yet (frames -> joints); only --platform sim runs");
+  // The tracker; its background is the box's first frame (the empty hall at start-up).
+  auto models = firmware::load_box_models(config);
+  if (!models) return fail(models.error());
+  auto joints = firmware::TrackerJointsSource::create(config, *(*models)->skin);
+  if (!joints) return fail(joints.error());
 
   platform::SteadyClock clock;
   firmware::BoxDevices devices;
@@ -70,7 +72,9 @@ int run_board(const mocap::firmware::BoxConfig& config) {
   devices.camera_error = camera ? "" : camera.error();
   devices.gpio = gpio->get();
   devices.clock = &clock;
-  devices.joints = joints;
+  devices.joints = joints->get();
+  devices.unary_costs = (*models)->unary_costs;
+  devices.prior_path = (*models)->prior_path;
   if (!camera) std::fprintf(stderr, "mocapbox: %s\n", camera.error().c_str());
   firmware::Box box(config, devices, {});
   return box.run();

@@ -74,7 +74,9 @@ Box::Box(const BoxConfig& config, BoxDevices devices, BoxHooks hooks)
       machine_(platform::to_ns(config.gpio.hold_to_shutdown_s)),
       debouncers_{platform::Debouncer(platform::to_ns(config.gpio.debounce_ms * 1e-3)),
                   platform::Debouncer(platform::to_ns(config.gpio.debounce_ms * 1e-3))} {
-  pipeline_ = std::make_unique<TakePipeline>(pipeline_options(config));
+  PipelineOptions po = pipeline_options(config);
+  po.unary_costs = devices_.unary_costs;
+  pipeline_ = std::make_unique<TakePipeline>(po);
   WriterOptions wo;
   wo.width = config.camera.width;
   wo.height = config.camera.height;
@@ -287,6 +289,7 @@ void Box::start_take(std::int64_t t_ns) {
       {"resolution", {config_.camera.width, config_.camera.height}},
       {"camera", devices_.camera ? devices_.camera->name() : ""},
       {"joints_source", devices_.joints ? devices_.joints->name() : ""},
+      {"pose_prior", devices_.prior_path},
       {"body", std::string(body_name(config_.body))},
       {"units",
        {{"joints2d", "px, u right, v down"},

@@ -155,6 +155,10 @@ Result<BoxConfig> parse_config(const std::string& text, const std::string& sourc
   r.number("dancer_height_m", c.dancer_height_m, 0.5, 2.5);
   r.number("metres_per_pixel", c.metres_per_pixel, 1e-5, 1.0);
   r.string("shutdown_command", c.shutdown_command);
+  r.string("skin_model", c.skin_model);
+  r.string("prior", c.prior);
+  r.number("prior_weight", c.prior_weight, 0, 100);
+  r.boolean("anatomical_prior", c.anatomical_prior);
   if (const json* o = r.object("camera")) read_camera(*o, c.camera, &error);
   if (const json* o = r.object("gpio")) read_gpio(*o, c.gpio, &error);
   if (const json* o = r.object("decoder")) read_decoder(*o, c.decoder, &error);
@@ -191,6 +195,10 @@ json config_to_json(const BoxConfig& c) {
       {"dancer_height_m", c.dancer_height_m},
       {"metres_per_pixel", c.metres_per_pixel},
       {"shutdown_command", c.shutdown_command},
+      {"skin_model", c.skin_model},
+      {"prior", c.prior},
+      {"prior_weight", c.prior_weight},
+      {"anatomical_prior", c.anatomical_prior},
       {"camera",
        {{"id", c.camera.id},
         {"width", c.camera.width},

@@ -41,7 +41,7 @@ Result<Scenario> parse_scenario(const std::string& text, const std::string& path
   const json j = json::parse(text, nullptr, false);
   if (j.is_discarded() || !j.is_object()) return Error{path + ": expected a JSON object"};
   if (const auto k = unknown_key(j, {"bvh", "map", "duration", "events", "faults", "truth_noise_px",
-                                     "seed", "pixel_format"});
+                                     "seed", "pixel_format", "joints"});
       !k.empty())
     return Error{path + ": unknown key \"" + k + "\""};
   const auto dir = std::filesystem::path(path).parent_path();
@@ -69,6 +69,12 @@ Result<Scenario> parse_scenario(const std::string& text, const std::string& path
     if (!j["truth_noise_px"].is_number() || j["truth_noise_px"].get<double>() < 0)
       return Error{path + ": truth_noise_px: must be a number >= 0"};
     s.truth_noise_px = j["truth_noise_px"].get<double>();
+  }
+  if (j.contains("joints")) {
+    const auto& v = j["joints"];
+    if (!v.is_string() || (v != "tracker" && v != "truth"))
+      return Error{path + ": joints: must be \"tracker\" or \"truth\""};
+    s.truth_joints = v == "truth";
   }
   if (j.contains("seed")) {
     if (!j["seed"].is_number_unsigned()) return Error{path + ": seed: must be a whole number >= 0"};

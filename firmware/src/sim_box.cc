@@ -6,7 +6,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "mocap/firmware/box_models.h"
 #include "mocap/firmware/recovery.h"
+#include "mocap/firmware/tracker_joints_source.h"
 #include "mocap/firmware/truth_joints_source.h"
 #include "mocap/platform/debounce.h"
 #include "mocap/platform/sim_camera.h"
@@ -113,7 +115,32 @@ int run_sim_box(BoxConfig config, const SimRunOptions& options) {
                 std::string(platform::led_name(c.led)).c_str(), c.on ? "on" : "off");
     std::fflush(stdout);
   });
-  TruthJointsSource joints(camera, scenario->truth_noise_px, scenario->seed);
+  auto models = load_box_models(config);
+  if (!models) {
+    std::fprintf(stderr, "mocapbox: %s\n", models.error().c_str());
+    return 1;
+  }
+  std::unique_ptr<JointsSource> joints;
+  if (scenario->truth_joints) {
+    joints = std::make_unique<TruthJointsSource>(camera, scenario->truth_noise_px, scenario->seed);
+  } else {
+    auto tracker = TrackerJointsSource::create(config, *(*models)->skin);
+    if (!tracker) {
+      std::fprintf(stderr, "mocapbox: %s\n", tracker.error().c_str());
+      return 1;
+    }
+    // As a box does at start-up: the empty hall, before the dancer steps in.
+    auto empty = camera.empty_hall();
+    if (!empty) {
+      std::fprintf(stderr, "mocapbox: %s\n", empty.error().c_str());
+      return 1;
+    }
+    if (auto s = (*tracker)->learn_background(*empty); !s) {
+      std::fprintf(stderr, "mocapbox: %s\n", s.error().c_str());
+      return 1;
+    }
+    joints = std::move(*tracker);
+  }
 
   BoxHooks hooks = options.hooks;
   hooks.lockstep = true;
@@ -151,7 +178,9 @@ int run_sim_box(BoxConfig config, const SimRunOptions& options) {
   devices.camera = &camera;
   devices.gpio = &gpio;
   devices.clock = &clock;
-  devices.joints = &joints;
+  devices.joints = joints.get();
+  devices.unary_costs = (*models)->unary_costs;
+  devices.prior_path = (*models)->prior_path;
   Box box(config, devices, hooks);
   box_ptr = &box;
   if (options.before_run) options.before_run(box);

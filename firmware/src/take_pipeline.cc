@@ -28,6 +28,7 @@ TakePipeline::~TakePipeline() = default;
 
 void TakePipeline::begin_take() {
   decoder_ = std::make_unique<FlipDecoder>(decoder_config_);
+  for (const UnaryCost* u : options_.unary_costs) decoder_->add_unary_cost(u);
   window_size_ = 0;
   decided_ = window_capacity_ == 0;
   calibration_ = Calibration{};
@@ -97,7 +98,7 @@ int TakePipeline::push(const TrackedFrame& frame, std::span<Pose3Row> out) {
     if (window_size_ == window_capacity_) decide(out, n);
     return n;
   }
-  if (decoder_->push(frame.joints, estimate_)) emit(estimate_, out, n);
+  if (decoder_->push(frame.joints, &frame.evidence, estimate_)) emit(estimate_, out, n);
   return n;
 }
 

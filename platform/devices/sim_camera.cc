@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "mocap/sim/pose_source.h"
+
 namespace mocap::platform {
 
 Result<std::unique_ptr<SimCamera>> SimCamera::create(SimClock& clock, const SimDancer& dancer,
@@ -30,6 +32,38 @@ Result<std::unique_ptr<SimCamera>> SimCamera::create(SimClock& clock, const SimD
     c->sim_truth_[static_cast<std::size_t>(i)] = c->camera_->allocate_truth();
   }
   return c;
+}
+
+Result<FrameView> SimCamera::empty_hall() {
+  sim::CameraOptions o;
+  o.width = options_.width;
+  o.height = options_.height;
+  o.fps = options_.fps;
+  o.format = options_.yuv420 ? sim::PixelFormat::yuv420 : sim::PixelFormat::bgr;
+  o.seed = options_.seed;
+  Joints3 off_stage = sim::zero_joints();
+  for (auto& p : off_stage) p = Eigen::Vector3f(-1e5f, 0, 0);  // the dancer far off stage
+  const sim::StillPose still(off_stage, 1.0);
+  auto camera = sim::SimulatedCamera::create(o, still);
+  if (!camera) return Error{"sim camera (empty hall): " + camera.error()};
+  empty_ = camera->allocate_frame();
+  sim::FrameTruth truth = camera->allocate_truth();
+  if (auto s = camera->capture(empty_, truth); !s)
+    return Error{"sim camera (empty hall): " + s.error()};
+  FrameView out;
+  out.width = width_;
+  out.height = height_;
+  out.planes[0] = empty_.data;
+  if (options_.yuv420) {
+    out.format = PixelFormat::yuv420;
+    out.planes[1] = empty_.data + width_ * height_;
+    out.planes[2] = out.planes[1] + width_ * height_ / 4;
+    out.strides = {width_, width_ / 2, width_ / 2};
+  } else {
+    out.format = PixelFormat::bgr24;
+    out.strides[0] = static_cast<int>(empty_.step[0]);
+  }
+  return out;
 }
 
 SimCamera::SimCamera(SimClock& clock, const SimDancer& dancer, const SimCameraOptions& options,

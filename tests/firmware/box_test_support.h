@@ -49,9 +49,12 @@ inline void click(nlohmann::json& events, double t, const char* button) {
   events.push_back(release(t + 0.1, button));
 }
 
+// On the truth joints source (exact joints, fast): these tests check states, takes, markers,
+// recovery and faults, which do not depend on where the joints come from.
 inline nlohmann::json scenario(double duration, nlohmann::json events,
                                nlohmann::json faults = nlohmann::json::array()) {
   return {{"bvh", std::string(MOCAP_FIXTURES_DIR) + "/cmu_05_02.bvh"},
+          {"joints", "truth"},
           {"duration", duration},
           {"events", std::move(events)},
           {"faults", std::move(faults)}};

@@ -30,6 +30,8 @@ struct BoxDevices {
   platform::Gpio* gpio = nullptr;
   const platform::Clock* clock = nullptr;
   JointsSource* joints = nullptr;
+  std::vector<const UnaryCost*> unary_costs;  // the decoder's pose priors (not owned)
+  std::string prior_path;                     // where the learned prior came from (take.json)
 };
 
 struct BoxHooks {

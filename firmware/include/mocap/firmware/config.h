@@ -59,6 +59,11 @@ struct BoxConfig {
   double dancer_height_m = 1.70;      // sets the scale (metres per pixel) at calibration
   double metres_per_pixel = 0.00425;  // the scale of takes without calibration
   std::string shutdown_command;       // run after a hold-to-shutdown, e.g. "sudo /sbin/poweroff"
+  // Data files; "" = the installed share/mocapbox/... or, if absent, the source tree's data/.
+  std::string skin_model;  // the tracker's skin colour model (default.skin)
+  std::string prior;       // the learned pose prior (cmu_pose_prior.bin), weight prior_weight
+  double prior_weight = 8;  // flip accuracy rises from weight 1 to 8 and is flat beyond (eval)
+  bool anatomical_prior = true;
   CameraConfig camera;
   GpioConfig gpio;
   DecoderOptions decoder;

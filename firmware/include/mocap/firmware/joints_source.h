@@ -1,5 +1,5 @@
-// Where a frame's 2D joints come from: the tracker on the box (core, frame -> joints), or, on the
-// simulated platform until the tracker lands, the simulated camera's truth (TruthJointsSource).
+// Where a frame's 2D joints come from: the tracker (TrackerJointsSource, the default on the box
+// and the simulated platform), or on the simulated platform the camera's truth (TruthJointsSource).
 #pragma once
 
 #include <array>

@@ -6,7 +6,9 @@
 //               {"t": s, "kind": "drop_frames", "count": n} | {"t": s, "kind": "disk_full"} |
 //               {"t": s, "kind": "kill"}],
 //    "truth_noise_px": px (optional, default 1), "seed": n (optional),
-//    "pixel_format": "bgr"|"yuv420" (optional, default bgr: what the simulated camera delivers)}
+//    "pixel_format": "bgr"|"yuv420" (optional, default bgr: what the simulated camera delivers),
+//    "joints": "tracker"|"truth" (optional, default tracker; truth: the camera's true 2D joints
+//    plus truth_noise_px noise, for tests that need exact joints)}
 // Paths are relative to the scenario file.
 #pragma once
 
@@ -44,6 +46,7 @@ struct Scenario {
   double truth_noise_px = 1.0;
   std::uint64_t seed = 1;
   bool yuv420 = false;
+  bool truth_joints = false;  // "joints": "truth": the camera's true joints instead of the tracker
 };
 
 // Parses the scenario text; `path` names it in errors and anchors relative paths. Reads the map

@@ -26,6 +26,7 @@ struct PipelineOptions {
   double default_metres_per_pixel = 0.00425;
   int width = 640;
   int height = 480;
+  std::vector<const UnaryCost*> unary_costs;  // pose priors (not owned; outlive the pipeline)
 };
 
 // One final frame. Take coordinates: metres, x right, y up, z toward the camera, origin on the

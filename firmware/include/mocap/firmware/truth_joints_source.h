@@ -1,5 +1,5 @@
-// A stand-in joints source for the simulated platform only: the simulated camera's true 2D joints
-// plus Gaussian noise, used until the tracker (core, the tracking issue) lands. Never on the box.
+// A joints source for the simulated platform only (scenario "joints": "truth"): the simulated
+// camera's true 2D joints plus Gaussian noise, for tests that need exact joints. Never on the box.
 #pragma once
 
 #include <cstdint>
@@ -29,7 +29,7 @@ class TruthJointsSource final : public JointsSource {
     out.evidence.clear();
     out.found = true;
   }
-  const char* name() const override { return "sim truth (stand-in until the tracker lands)"; }
+  const char* name() const override { return "sim truth"; }
 
  private:
   const platform::SimCamera& camera_;

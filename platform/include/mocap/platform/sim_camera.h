@@ -69,6 +69,9 @@ class SimCamera final : public Camera {
   // Truth of the frame in `slot` (as returned by next_frame). Allocates nothing.
   const SimTruth& truth(int slot) const { return truth_[static_cast<std::size_t>(slot)]; }
   std::int64_t frame_time_ns(std::int64_t sequence) const;
+  // The hall without the dancer, as this camera sees it (same look, format, noise seed): what a
+  // box captures before the dancer steps in. Valid until the next call. Allocates (start-up only).
+  Result<FrameView> empty_hall();
 
  private:
   // The dancer as the renderer's pose source (times in seconds).
@@ -98,6 +101,7 @@ class SimCamera final : public Camera {
   std::unique_ptr<sim::SimulatedCamera> camera_;
   int width_;
   int height_;
+  cv::Mat empty_;  // empty_hall()'s frame
   std::array<sim::FrameTruth, kSlots> sim_truth_;
   bool started_ = false;
   bool lost_ = false;
