@@ -1,5 +1,5 @@
-// The frame loop allocates nothing after start-up: the whole box (sim camera, truth joints,
-// decoder, take writer thread) runs a scenario while the allocation counter (which replaces the
+// The frame loop allocates nothing after start-up: the whole box (sim camera, joints source --
+// the truth and the tracker --, decoder with its pose priors, take writer thread) runs a scenario while the allocation counter (which replaces the
 // global operator new in this binary) is read after every frame.
 #include <gtest/gtest.h>
 
@@ -13,13 +13,15 @@ namespace {
 using namespace testing;
 using nlohmann::json;
 
-TEST(BoxAllocations, NoneWhileRecordingOrReadyAfterStartUp) {
+void expect_no_allocations_after_start_up(const char* joints) {
   const auto dir = scratch_dir();
   json events = json::array();
   click(events, 1.0, "record");  // frame 30; calibration decided at frame 60
   click(events, 4.0, "mark");
   click(events, 9.0, "record");  // frame 270
-  write_text(dir / "s.json", scenario(12, events).dump());
+  json s = scenario(12, events);
+  s["joints"] = joints;
+  write_text(dir / "s.json", s.dump());
   BoxConfig config;
   config.take.review_video = false;  // OpenCV's MJPG encoder allocates (on the writer thread)
   SimRunOptions o;
@@ -38,6 +40,14 @@ TEST(BoxAllocations, NoneWhileRecordingOrReadyAfterStartUp) {
   EXPECT_EQ(counts[355] - counts[290], 0) << "allocations while ready";
   // The counter does see the take's start (decoder, files): the check can fail.
   EXPECT_GT(counts[35] - counts[25], 0);
+}
+
+TEST(BoxAllocations, NoneWhileRecordingOrReadyAfterStartUpOnTheTruthSource) {
+  expect_no_allocations_after_start_up("truth");
+}
+
+TEST(BoxAllocations, NoneWhileRecordingOrReadyAfterStartUpOnTheTracker) {
+  expect_no_allocations_after_start_up("tracker");
 }
 
 }  // namespace
