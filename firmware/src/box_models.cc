@@ -22,9 +22,15 @@ Result<std::string> read_file(const std::string& path, const char* what) {
 
 std::string data_file_path(const std::string& configured, const std::string& relative) {
   if (!configured.empty()) return configured;
-  const std::string installed = std::string(MOCAP_INSTALL_DATA_DIR) + "/" + relative;
-  const std::string source = std::string(MOCAP_SOURCE_DATA_DIR) + "/" + relative;
+  // Installed: <prefix>/bin/mocapbox next to <prefix>/share/mocapbox/ (whatever the prefix).
   std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::string installed =
+      (ec ? std::filesystem::path(MOCAP_INSTALL_DATA_DIR)
+          : exe.parent_path().parent_path() / "share" / "mocapbox")
+          .string() +
+      "/" + relative;
+  const std::string source = std::string(MOCAP_SOURCE_DATA_DIR) + "/" + relative;
   if (!std::filesystem::exists(installed, ec) && std::filesystem::exists(source, ec)) return source;
   return installed;
 }

@@ -278,12 +278,15 @@ TEST(BoxScenario, SigtermFinishesTheTakeInProgress) {
   json events = json::array();
   click(events, 1.0, "record");
   write_text(dir / "scenario.json", scenario(100000, events).dump());
-  // A scenario far longer than the test: SIGTERM arrives while the take is being recorded.
+  // A scenario far longer than the test: SIGTERM arrives while the take is being recorded (2 s
+  // after the box says it records, however slow the loaded host is to start it).
   const std::string command =
       "sh -c '" + std::string(MOCAP_BOX_BINARY) + " --platform sim --scenario " +
       (dir / "scenario.json").string() + " --out " + (dir / "takes").string() + " " +
       config_arg(dir) + " >" + (dir / "out.txt").string() +
-      " 2>&1 & pid=$!; sleep 3; kill -TERM $pid; wait $pid; echo exit=$? >>" +
+      " 2>&1 & pid=$!; i=0; while ! grep -q \"state recording\" " + (dir / "out.txt").string() +
+      " && [ $i -lt 600 ]; do sleep 0.1; i=$((i+1)); done; sleep 2; kill -TERM $pid; wait $pid; "
+      "echo exit=$? >>" +
       (dir / "out.txt").string() + "'";
   ASSERT_EQ(std::system(command.c_str()), 0);
   const std::string out = read_text(dir / "out.txt");
