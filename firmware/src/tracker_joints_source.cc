@@ -6,7 +6,7 @@ namespace mocap::firmware {
 tracking::ImageView image_view(const platform::FrameView& frame) {
   tracking::ImageView v;
   v.format = frame.format == platform::PixelFormat::yuv420 ? tracking::PixelFormat::i420
-                                                            : tracking::PixelFormat::bgr;
+                                                           : tracking::PixelFormat::bgr;
   v.width = frame.width;
   v.height = frame.height;
   for (std::size_t p = 0; p < 3; ++p) {
@@ -28,8 +28,8 @@ Result<std::unique_ptr<TrackerJointsSource>> TrackerJointsSource::create(
       new TrackerJointsSource(std::move(*tracker), config.body, config.decoder.lag));
 }
 
-TrackerJointsSource::TrackerJointsSource(std::unique_ptr<tracking::Tracker> tracker,
-                                         BodyKind body, int lag)
+TrackerJointsSource::TrackerJointsSource(std::unique_ptr<tracking::Tracker> tracker, BodyKind body,
+                                         int lag)
     : tracker_(std::move(tracker)), smoother_({body, lag}), lag_(lag) {}
 
 Status TrackerJointsSource::learn_background(const platform::FrameView& empty_hall) {

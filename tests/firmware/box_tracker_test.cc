@@ -1,9 +1,9 @@
 // The box end to end on its default joints source, the tracker: a short simulated take whose
 // joints come from the rendered frames (not the camera's truth).
-#include <gtest/gtest.h>
-
 #include <fstream>
 #include <sstream>
+
+#include <gtest/gtest.h>
 
 #include "box_test_support.h"
 

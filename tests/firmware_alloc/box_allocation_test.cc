@@ -1,6 +1,7 @@
 // The frame loop allocates nothing after start-up: the whole box (sim camera, joints source --
-// the truth and the tracker --, decoder with its pose priors, take writer thread) runs a scenario while the allocation counter (which replaces the
-// global operator new in this binary) is read after every frame.
+// the truth and the tracker --, decoder with its pose priors, take writer thread) runs a scenario
+// while the allocation counter (which replaces the global operator new in this binary) is read
+// after every frame.
 #include <gtest/gtest.h>
 
 #include "../firmware/box_test_support.h"
