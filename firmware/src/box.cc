@@ -115,7 +115,8 @@ void Box::set_state_logged() {
 }
 
 int Box::run() {
-  g_stop_requested.store(false);
+  // The flag is not cleared here: a SIGTERM that arrives while the box is still loading its models
+  // must stop it too. It is consumed when run() returns, so a box run again in-process starts clean.
   start_ns_ = devices_.clock->now_ns();
   wall_start_ms_ = std::chrono::duration_cast<std::chrono::milliseconds>(
                        std::chrono::system_clock::now().time_since_epoch())
@@ -215,7 +216,8 @@ int Box::run() {
   log("stopped: %lld frames, %lld dropped, %lld takes, frame %.0f us mean, %.0f us worst",
       static_cast<long long>(stats_.frames), static_cast<long long>(stats_.dropped),
       static_cast<long long>(stats_.takes), stats_.frame_us_mean, stats_.frame_us_max);
-  if (!config_.shutdown_command.empty() && !g_stop_requested.load() && !hooks_.done) {
+  const bool stopped_by_signal = g_stop_requested.exchange(false);
+  if (!config_.shutdown_command.empty() && !stopped_by_signal && !hooks_.done) {
     log("running shutdown command: %s", config_.shutdown_command.c_str());
     if (std::system(config_.shutdown_command.c_str()) != 0) log("shutdown command failed");
   }
