@@ -4,10 +4,8 @@
 
 #include "cli_support.h"
 #include "command.h"
-#include "mocap/core/anatomical_prior.h"
-#include "mocap/core/pose_prior.h"
+#include "prior_options.h"
 #include "mocap/eval/eval_run.h"
-#include "mocap/eval/prior_file.h"
 
 namespace mocap::cli {
 
@@ -17,15 +15,7 @@ struct EvalArgs {
       depth = "continuous", evidence = "none";
   eval::EvalOptions eo;
   bool json = false;
-  std::string prior_path;
-  // Chosen on training clips only (docs/PRIOR.md: cmu_more split by subject, cross-fitted):
-  // flip accuracy rises from weight 1 to 8 and is flat beyond.
-  float prior_weight = 8.0f;
-  PosePrior prior;
-  std::unique_ptr<PosePriorCost> prior_cost;
-  bool anatomy = false;
-  float anatomy_weight = 1.0f;
-  std::unique_ptr<AnatomicalPrior> anatomy_cost;
+  PriorOptions priors;
 };
 
 int run_eval_command(EvalArgs& a) {
@@ -40,20 +30,7 @@ int run_eval_command(EvalArgs& a) {
   a.eo.decoder.noise_px = static_cast<float>(a.eo.scene.noise_px);
   a.eo.decoder.continuous_depth = a.depth == "continuous";
   a.eo.evidence = a.evidence == "occlusion" ? eval::EvidenceMode::occlusion : eval::EvidenceMode::none;
-  if (!a.prior_path.empty()) {
-    auto prior = eval::load_pose_prior(a.prior_path);
-    if (!prior) return fail(prior.error());
-    a.prior = std::move(*prior);
-    a.prior_cost = std::make_unique<PosePriorCost>(a.prior, a.eo.scene.body, a.prior_weight);
-    a.eo.unary_costs.push_back(a.prior_cost.get());
-  }
-  if (a.anatomy) {
-    AnatomyOptions options;
-    options.body = a.eo.scene.body;
-    options.weight = a.anatomy_weight;
-    a.anatomy_cost = std::make_unique<AnatomicalPrior>(options);
-    a.eo.unary_costs.push_back(a.anatomy_cost.get());
-  }
+  if (!a.priors.load(a.eo.scene.body, a.eo.unary_costs, error)) return fail(error);
   auto result = eval::run_eval(text, a.eo);
   if (!result) return fail(a.bvh + ": " + result.error());
   print(*result, a.json);
@@ -109,15 +86,7 @@ Command add_eval_command(CLI::App& app) {
                  "no joint-limit constraints");
   eval->add_flag("--no-collisions", [a](std::int64_t) { a->eo.decoder.collisions = false; },
                  "no collision constraints");
-  eval->add_option("--prior", a->prior_path,
-                   "learned pose prior file (e.g. data/prior/cmu_pose_prior.bin); default none")
-      ->check(CLI::ExistingFile);
-  eval->add_option("--prior-weight", a->prior_weight, "weight of the learned prior's nats")
-      ->check(CLI::Range(0.0, 100.0));
-  eval->add_flag("--anatomy", a->anatomy,
-                 "add the anatomical priors (soft costs past the normal ranges of motion)");
-  eval->add_option("--anatomy-weight", a->anatomy_weight, "weight of the anatomical priors")
-      ->check(CLI::Range(0.0, 100.0));
+  a->priors.add_to(*eval);
   eval->add_flag("--no-baselines", [a](std::int64_t) { a->eo.baselines = false; },
                  "skip the baselines");
   eval->add_flag("--json", a->json, "print the full result as JSON");

@@ -5,9 +5,7 @@
 
 #include "cli_support.h"
 #include "command.h"
-#include "mocap/core/anatomical_prior.h"
-#include "mocap/core/pose_prior.h"
-#include "mocap/eval/prior_file.h"
+#include "prior_options.h"
 #include "mocap/eval/skin_eval.h"
 #include "mocap/eval/track_eval.h"
 
@@ -19,15 +17,7 @@ struct TrackEvalArgs {
   std::string input = "bgr", camera = "sim";
   eval::TrackEvalOptions o;
   bool json = false;
-  // As `mocap eval`: the learned prior (weight 8, chosen on training clips, docs/PRIOR.md) and
-  // the anatomical priors, added to both decoders.
-  std::string prior_path;
-  float prior_weight = 8.0f;
-  PosePrior prior;
-  std::unique_ptr<PosePriorCost> prior_cost;
-  bool anatomy = false;
-  float anatomy_weight = 1.0f;
-  std::unique_ptr<AnatomicalPrior> anatomy_cost;
+  PriorOptions priors;
 };
 
 int run_track_eval_command(TrackEvalArgs& a) {
@@ -41,20 +31,7 @@ int run_track_eval_command(TrackEvalArgs& a) {
   a.o.init = a.init == "truth" ? eval::InitMode::truth : eval::InitMode::none;
   a.o.i420 = a.input == "i420";
   a.o.drawn = a.camera == "drawn";
-  if (!a.prior_path.empty()) {
-    auto prior = eval::load_pose_prior(a.prior_path);
-    if (!prior) return fail(prior.error());
-    a.prior = std::move(*prior);
-    a.prior_cost = std::make_unique<PosePriorCost>(a.prior, a.o.body, a.prior_weight);
-    a.o.unary_costs.push_back(a.prior_cost.get());
-  }
-  if (a.anatomy) {
-    AnatomyOptions options;
-    options.body = a.o.body;
-    options.weight = a.anatomy_weight;
-    a.anatomy_cost = std::make_unique<AnatomicalPrior>(options);
-    a.o.unary_costs.push_back(a.anatomy_cost.get());
-  }
+  if (!a.priors.load(a.o.body, a.o.unary_costs, error)) return fail(error);
   auto result = eval::run_track_eval(text, *skin, a.o);
   if (!result) return fail(a.bvh + ": " + result.error());
   print(*result, a.json);
@@ -88,15 +65,7 @@ Command add_track_eval_command(CLI::App& app) {
   cmd->add_option("--snapshot", a->o.snapshot_path, "write a PNG of one tracked frame");
   cmd->add_option("--frame", a->o.snapshot_frame, "the frame for --snapshot")->check(CLI::Range(0, 10000000));
   cmd->add_option("--trace", a->o.trace_path, "write a CSV per frame: part states, raw joint errors");
-  cmd->add_option("--prior", a->prior_path,
-                  "learned pose prior file (e.g. data/prior/cmu_pose_prior.bin); default none")
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--prior-weight", a->prior_weight, "weight of the learned prior's nats")
-      ->check(CLI::Range(0.0, 100.0));
-  cmd->add_flag("--anatomy", a->anatomy,
-                "add the anatomical priors (soft costs past the normal ranges of motion)");
-  cmd->add_option("--anatomy-weight", a->anatomy_weight, "weight of the anatomical priors")
-      ->check(CLI::Range(0.0, 100.0));
+  a->priors.add_to(*cmd);
   cmd->add_flag("--json", a->json, "print JSON");
   return {cmd, [a] { return run_track_eval_command(*a); }};
 }
