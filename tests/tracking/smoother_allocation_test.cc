@@ -52,6 +52,30 @@ TEST(FixedLagSmoother, ReducesNoiseRejectsAnOutlierAndKeepsItsLag) {
   EXPECT_LT(smooth_err, 0.7 * raw_err);
 }
 
+TEST(FixedLagSmoother, AJointThatJumpsAndStaysIsFollowedWithinTwoFrames) {
+  // A hand found again 150 px away (the dancer moved while it was hidden): two outliers in a row
+  // that agree are a real move. Without the restart the filter took ~7 frames to settle, with
+  // errors of 20-140 px on the way (measured on the simulated calibration pose).
+  SmootherOptions o;
+  o.lag = 10;
+  FixedLagSmoother smoother(o);
+  TrackedFrame in, out;
+  in.joints.confidence.fill(1.0f);
+  in.joints.flags.fill(JointFlag::seen);
+  std::vector<TrackedFrame> outs;
+  for (int t = 0; t < 60; ++t) {
+    in.frame = t;
+    for (auto& j : in.joints.joints) j = t < 30 ? Eigen::Vector2f(100, 200) : Eigen::Vector2f(250, 80);
+    if (smoother.push(in, out)) outs.push_back(out);
+  }
+  while (smoother.flush(out)) outs.push_back(out);
+  ASSERT_EQ(outs.size(), 60u);
+  for (int t = 0; t < 29; ++t)  // the past is not dragged toward the jump
+    EXPECT_LT((outs[static_cast<std::size_t>(t)].joints.joints[0] - Eigen::Vector2f(100, 200)).norm(), 1.0f) << t;
+  for (int t = 31; t < 60; ++t)
+    EXPECT_LT((outs[static_cast<std::size_t>(t)].joints.joints[0] - Eigen::Vector2f(250, 80)).norm(), 2.0f) << t;
+}
+
 TEST(FixedLagSmoother, LostJointsAreBridged) {
   SmootherOptions o;
   o.lag = 4;

@@ -7,7 +7,7 @@
 namespace mocap::tracking {
 
 FixedLagSmoother::FixedLagSmoother(const SmootherOptions& options)
-    : options_(options), ring_(static_cast<std::size_t>(std::max(options.lag, 0) + 1)) {}
+    : options_(options), ring_(static_cast<std::size_t>(std::max(options.lag, 0) + 2)) {}
 
 void FixedLagSmoother::reset() {
   pushed_ = emitted_ = 0;
@@ -34,6 +34,7 @@ bool FixedLagSmoother::push(const TrackedFrame& in, TrackedFrame& out) {
     for (int a = 0; a < 2; ++a) {
       const auto k = static_cast<std::size_t>(2 * j + a);
       const float z = in.joints.joints[jj](a);
+      s.rejected[k] = false;
       AxisState pred;
       if (!started_[k] || prev == nullptr) {
         pred.x = {z, 0};
@@ -50,11 +51,32 @@ bool FixedLagSmoother::push(const TrackedFrame& in, TrackedFrame& out) {
       if (usable) {
         const float S = pred.P(0, 0) + r;
         const float innovation = z - pred.x(0);
-        if (innovation * innovation > options_.gate * options_.gate * S) {
+        const float z_prev = prev->frame.joints.joints[jj](a);
+        const float jump = z - z_prev;
+        if (innovation * innovation > options_.gate * options_.gate * S && prev->rejected[k] &&
+            jump * jump <= options_.gate * options_.gate * (2 * r + qa)) {
+          // Two outliers in a row that agree with each other: the joint really moved (the
+          // dancer turned, a hand was found again), not a glitch. Its track restarts at the
+          // first of them, and the smoothing pass does not reach back across the restart.
+          Slot& p = slot(t - 1);
+          p.filtered[k].x = {z_prev, 0};
+          p.filtered[k].P << r, 0, 0, 100;
+          p.predicted[k].P = Eigen::Matrix2f::Identity() * 1e12f;
+          p.rejected[k] = false;
+          --p.outliers;
+          pred.x = F * p.filtered[k].x;
+          pred.P = F * p.filtered[k].P * F.transpose() + Q;
+          s.predicted[k] = pred;
+          filt = pred;
+        }
+        const float S2 = pred.P(0, 0) + r;
+        const float innovation2 = z - pred.x(0);
+        if (innovation2 * innovation2 > options_.gate * options_.gate * S2) {
           ++s.outliers;
+          s.rejected[k] = true;
         } else {
-          const Eigen::Vector2f K = pred.P.col(0) / S;
-          filt.x = pred.x + K * innovation;
+          const Eigen::Vector2f K = pred.P.col(0) / S2;
+          filt.x = pred.x + K * innovation2;
           filt.P = (Eigen::Matrix2f::Identity() - K * Eigen::RowVector2f(1, 0)) * pred.P;
         }
       }

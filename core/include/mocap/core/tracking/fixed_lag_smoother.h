@@ -1,6 +1,7 @@
 // Fixed-lag Kalman smoother of the 2D joints (paper §3.3): a constant-velocity Kalman filter per
 // joint coordinate, with measurement noise from the joint's confidence and outlier gating (an
-// innovation beyond `gate` standard deviations is treated as missing), followed by a
+// innovation beyond `gate` standard deviations is treated as missing; two in a row that agree
+// with each other are a real move, and the joint's track restarts there), followed by a
 // Rauch-Tung-Striebel pass over the last `lag` frames. A frame is final `lag` frames after it
 // arrives: use the decoder's lag, so that the two stages share one latency budget. Fixed memory.
 #pragma once
@@ -49,6 +50,7 @@ class FixedLagSmoother {
   struct Slot {
     TrackedFrame frame;
     std::array<AxisState, 2 * kJointCount> filtered, predicted;
+    std::array<bool, 2 * kJointCount> rejected{};  // the coordinate's measurement was gated out
     int outliers = 0;
   };
   void smooth_oldest(TrackedFrame& out);
