@@ -114,6 +114,16 @@ class LibcameraCamera final : public Camera {
     started_ = false;
   }
 
+  // A camera that was unplugged comes back as a new libcamera Camera: everything is let go of
+  // and made again, as at start-up.
+  Status reopen() override {
+    shutdown();
+    lost_.store(false);
+    last_sequence_ = -1;
+    if (auto s = open(); !s) return s;
+    return start();
+  }
+
   FrameWait next_frame(FrameView& out, std::int64_t timeout_ns) override {
     int index = -1;
     if (!queue_->pop(index, timeout_ns)) return lost_.load() ? FrameWait::lost : FrameWait::timeout;

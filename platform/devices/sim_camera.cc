@@ -1,6 +1,7 @@
 // The simulated camera (see sim_camera.h).
 #include "mocap/platform/sim_camera.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "mocap/sim/pose_source.h"
@@ -19,7 +20,9 @@ Result<std::unique_ptr<SimCamera>> SimCamera::create(SimClock& clock, const SimD
   o.seed = options.seed;
   // The scripted drops and stalls: sensor frames that never arrive (the sequence jumps).
   for (std::int64_t s = 0, n = std::llround(24 * 3600 * options.fps); s < n; ++s) {
-    if (c->faults_.loss_ns >= 0 && c->frame_time_ns(s) >= c->faults_.loss_ns) break;
+    if (c->faults_.loss_ns >= 0 && c->faults_.loss_duration_ns < 0 &&
+        c->frame_time_ns(s) >= c->faults_.loss_ns)
+      break;
     if (c->skipped(s)) o.sensor.drop_frames.push_back(s);
     if (s > 0 && c->faults_.stalls.empty() && c->faults_.drops.empty()) break;
   }
@@ -106,8 +109,9 @@ FrameWait SimCamera::next_frame(FrameView& out, std::int64_t timeout_ns) {
   }
   for (;;) {
     const std::int64_t t = frame_time_ns(next_sequence_);
-    if (faults_.loss_ns >= 0 && faults_.loss_ns <= t && faults_.loss_ns <= deadline) {
-      clock_.advance_to(faults_.loss_ns);
+    if (!loss_over_ && faults_.loss_ns >= 0 && faults_.loss_ns <= t &&
+        faults_.loss_ns <= deadline) {
+      clock_.advance_to(std::max(clock_.now_ns(), faults_.loss_ns));
       lost_ = true;
       return FrameWait::lost;
     }
@@ -163,6 +167,22 @@ FrameWait SimCamera::next_frame(FrameView& out, std::int64_t timeout_ns) {
 
 void SimCamera::release(const FrameView& frame) {
   if (frame.slot >= 0 && frame.slot < kSlots) busy_[static_cast<std::size_t>(frame.slot)] = false;
+}
+
+Status SimCamera::reopen() {
+  if (!lost_) return Ok{};
+  const std::int64_t now = clock_.now_ns();
+  if (faults_.loss_ns < 0 || loss_over_ || faults_.loss_duration_ns < 0 ||
+      now < faults_.loss_ns + faults_.loss_duration_ns)
+    return Error{"sim camera: still lost (scripted fault)"};
+  lost_ = false;
+  loss_over_ = true;
+  // The sensor starts again at the clock's time.
+  next_sequence_ = std::max(
+      next_sequence_,
+      static_cast<std::int64_t>(std::ceil(static_cast<double>(now) * 1e-9 * fps_ - 1e-6)));
+  camera_->skip_to(next_sequence_);
+  return Ok{};
 }
 
 std::string SimCamera::error() const { return lost_ ? "sim camera: lost (scripted fault)" : ""; }

@@ -47,6 +47,13 @@ class Camera {
   // Starts capturing. Errors name the camera and what failed.
   virtual Status start() = 0;
   virtual void stop() = 0;
+  // After a loss: lets go of the camera, opens it again and starts it (the box tries this every
+  // camera.retry_interval_s). Errors as start(). May allocate (not in the frame loop's steady
+  // state).
+  virtual Status reopen() {
+    stop();
+    return start();
+  }
   // Waits up to `timeout_ns` for the next frame. Called from the processing thread only;
   // allocates nothing.
   virtual FrameWait next_frame(FrameView& out, std::int64_t timeout_ns) = 0;

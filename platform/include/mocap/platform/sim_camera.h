@@ -33,6 +33,9 @@ struct SimCameraFaults {
   std::vector<Stall> stalls;  // no frames for a while (the sensor keeps counting)
   std::vector<Drop> drops;    // `count` frames from t never arrive
   std::int64_t loss_ns = -1;  // the camera disappears at this time (-1: never)
+  // How long it stays away (-1: for good). Once back, reopen() brings it back; the frames it
+  // would have given meanwhile were never made (not counted as dropped).
+  std::int64_t loss_duration_ns = -1;
 };
 
 struct SimCameraOptions {
@@ -59,6 +62,9 @@ class SimCamera final : public Camera {
 
   Status start() override;
   void stop() override {}
+  // After the loss: fine once the scripted loss is over (then frames resume from the clock's
+  // time), else an error.
+  Status reopen() override;
   // Moves the clock to the next frame's time (or to the deadline, or to the loss), renders it.
   FrameWait next_frame(FrameView& out, std::int64_t timeout_ns) override;
   void release(const FrameView& frame) override;
@@ -105,6 +111,7 @@ class SimCamera final : public Camera {
   std::array<sim::FrameTruth, kSlots> sim_truth_;
   bool started_ = false;
   bool lost_ = false;
+  bool loss_over_ = false;  // the scripted loss happened and the camera came back
   std::int64_t next_sequence_ = 0;
   int next_slot_ = 0;
   std::array<bool, kSlots> busy_{};

@@ -2,6 +2,8 @@
 // dropped and repeated frames, BGR or YUV420 output, and the ground truth of every frame.
 #pragma once
 
+#include <algorithm>
+
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -82,6 +84,9 @@ class SimulatedCamera {
   // True once the next sensor frame's time is past the pose source's duration.
   [[nodiscard]] bool finished() const;
   [[nodiscard]] std::int64_t next_sequence() const { return next_; }
+  // The next capture delivers sensor frame `sequence` or a later one (a camera that was away and
+  // came back). Never goes back.
+  void skip_to(std::int64_t sequence) { next_ = std::max(next_, sequence); }
   [[nodiscard]] const CameraOptions& options() const { return options_; }
   [[nodiscard]] const DancerRenderer& renderer() const { return renderer_; }
 
