@@ -11,6 +11,11 @@ namespace mocap::firmware {
 namespace {
 
 constexpr int kMaxWindow = 1024;
+// Held still: every joint within this share of the body height of its median position.
+constexpr float kStillShare = 0.04f;
+// The pose must be held from within the window's first fifth (0.2 s of the usual 1 s): the
+// first frame or two after the dancer moves into it are the tracker catching up.
+constexpr float kLatestStartShare = 0.2f;
 
 Eigen::Vector2f at(const Joints2& p, Joint j) { return p[static_cast<std::size_t>(index(j))]; }
 
@@ -50,14 +55,18 @@ Calibration calibrate(std::span<const Joints2> window, BodyKind body, double dan
   Calibration c;
   const int n = std::min(static_cast<int>(window.size()), kMaxWindow);
   c.window_frames = n;
-  if (n == 0 || !looks_like_calibration_pose(window[0], body)) return c;
+  if (n == 0) return c;
+  const auto frame = [&window](int f) -> const Joints2& {
+    return window[static_cast<std::size_t>(f)];
+  };
   std::array<bool, kMaxWindow> pose{};
+  int looks = 0;
   for (int f = 0; f < n; ++f) {
-    pose[static_cast<std::size_t>(f)] =
-        looks_like_calibration_pose(window[static_cast<std::size_t>(f)], body);
-    c.pose_frames += pose[static_cast<std::size_t>(f)] ? 1 : 0;
+    pose[static_cast<std::size_t>(f)] = looks_like_calibration_pose(frame(f), body);
+    looks += pose[static_cast<std::size_t>(f)] ? 1 : 0;
   }
-  if (c.pose_frames * 10 < n * 6) return c;
+  c.pose_frames = looks;
+  if (looks * 10 < n * 6) return c;
 
   const int links = link_count(body);
   const int joints = joint_count(body);
@@ -66,14 +75,44 @@ Calibration calibrate(std::span<const Joints2> window, BodyKind body, double dan
     int m = 0;
     for (int f = 0; f < n; ++f)
       if (pose[static_cast<std::size_t>(f)])
-        values[static_cast<std::size_t>(m++)] = value_of(window[static_cast<std::size_t>(f)]);
+        values[static_cast<std::size_t>(m++)] = value_of(frame(f));
     return median(std::span<float>(values.data(), static_cast<std::size_t>(m)));
   };
-  for (int l = 0; l < links; ++l) {
-    const Link& link = kLinks[static_cast<std::size_t>(l)];
-    c.lengths.px[static_cast<std::size_t>(l)] = pose_values(
-        [&](const Joints2& p) { return (at(p, link.child) - at(p, link.parent)).norm(); });
+  auto measure_lengths = [&] {
+    for (int l = 0; l < links; ++l) {
+      const Link& link = kLinks[static_cast<std::size_t>(l)];
+      c.lengths.px[static_cast<std::size_t>(l)] = pose_values(
+          [&](const Joints2& p) { return (at(p, link.child) - at(p, link.parent)).norm(); });
+    }
+  };
+  measure_lengths();
+
+  // Held still: the frames with every joint near its median position. Frames that look like the
+  // pose but are not there yet (the tracker settling after the dancer moved into it) drop out.
+  const float height_px = c.lengths.px[link::head] + c.lengths.px[link::torso] +
+                          c.lengths.px[link::left_thigh] + c.lengths.px[link::left_shank];
+  Joints2 centre{};
+  for (int j = 0; j < joints; ++j) {
+    const auto jj = static_cast<Joint>(j);
+    centre[static_cast<std::size_t>(j)] = {pose_values([&](const Joints2& p) { return at(p, jj).x(); }),
+                                           pose_values([&](const Joints2& p) { return at(p, jj).y(); })};
   }
+  int held = 0, first = -1;
+  for (int f = 0; f < n; ++f) {
+    bool still = pose[static_cast<std::size_t>(f)];
+    for (int j = 0; still && j < joints; ++j)
+      still = (at(frame(f), static_cast<Joint>(j)) - centre[static_cast<std::size_t>(j)]).norm() <=
+              kStillShare * height_px;
+    pose[static_cast<std::size_t>(f)] = still;
+    if (still && first < 0) first = f;
+    held += still ? 1 : 0;
+  }
+  c.pose_frames = held;
+  c.first_pose_frame = first;
+  if (held * 10 < n * 6 || first < 0 ||
+      static_cast<float>(first) > kLatestStartShare * static_cast<float>(n))
+    return Calibration{false, {}, {}, 0, held, n, first};
+  measure_lengths();  // over the held frames only
   // Left and right are the same length in the model (anthropometry, and the decoder assumes so).
   auto pair = [&](int a, int b) {
     const float m = 0.5f * (c.lengths.px[static_cast<std::size_t>(a)] +
@@ -89,27 +128,14 @@ Calibration calibrate(std::span<const Joints2> window, BodyKind body, double dan
     pair(link::left_shank, link::right_shank);
   }
 
-  // Held still: every joint near its median position.
-  const float height_px = c.lengths.px[link::head] + c.lengths.px[link::torso] +
-                          c.lengths.px[link::left_thigh] + c.lengths.px[link::left_shank];
-  for (int j = 0; j < joints; ++j) {
-    const auto jj = static_cast<Joint>(j);
-    const float mu = pose_values([&](const Joints2& p) { return at(p, jj).x(); });
-    const float mv = pose_values([&](const Joints2& p) { return at(p, jj).y(); });
-    for (int f = 0; f < n; ++f)
-      if (pose[static_cast<std::size_t>(f)] &&
-          (at(window[static_cast<std::size_t>(f)], jj) - Eigen::Vector2f(mu, mv)).norm() >
-              0.04f * height_px)
-        return Calibration{false, {}, {}, 0, c.pose_frames, n};
-  }
-
-  // The first frame's pose with the calibrated lengths: directions from its 2D links, depth 0.
-  const Joints2& first = window[0];
+  // The pose with the calibrated lengths: directions from the first held frame's 2D links, every
+  // depth 0 (in the image plane), which is what the decoder starts the take from.
+  const Joints2& start = frame(first);
   c.initial_pose[static_cast<std::size_t>(index(Joint::neck))] =
-      Eigen::Vector3f(at(first, Joint::neck).x(), -at(first, Joint::neck).y(), 0);
+      Eigen::Vector3f(at(start, Joint::neck).x(), -at(start, Joint::neck).y(), 0);
   for (int l = 0; l < links; ++l) {
     const Link& link = kLinks[static_cast<std::size_t>(l)];
-    Eigen::Vector2f d = at(first, link.child) - at(first, link.parent);
+    Eigen::Vector2f d = at(start, link.child) - at(start, link.parent);
     d = Eigen::Vector2f(d.x(), -d.y()).normalized() * c.lengths.px[static_cast<std::size_t>(l)];
     c.initial_pose[static_cast<std::size_t>(index(link.child))] =
         c.initial_pose[static_cast<std::size_t>(index(link.parent))] +
@@ -123,7 +149,7 @@ Calibration calibrate(std::span<const Joints2> window, BodyKind body, double dan
                                                   : y(Joint::head) - y(Joint::waist);
   const double share = body == BodyKind::full ? kHeadToAnkleM / kSubjectHeightM
                                               : static_cast<double>(anthro::kHead + anthro::kTorso);
-  if (!(extent_px > 1.0)) return Calibration{false, {}, {}, 0, c.pose_frames, n};
+  if (!(extent_px > 1.0)) return Calibration{false, {}, {}, 0, held, n, first};
   c.metres_per_pixel = dancer_height_m * share / extent_px;
   c.calibrated = true;
   return c;

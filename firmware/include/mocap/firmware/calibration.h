@@ -16,8 +16,9 @@ struct Calibration {
   LinkLengths lengths{};   // px
   Joints3 initial_pose{};  // the first frame: camera frame, px, z = 0, links at `lengths`
   double metres_per_pixel = 0;
-  int pose_frames = 0;  // frames of the window that looked like the calibration pose
+  int pose_frames = 0;  // frames of the window held in the calibration pose
   int window_frames = 0;
+  int first_pose_frame = -1;  // the first of them (the decoder's known pose has its directions)
 };
 
 // Whether one frame's 2D joints look like the calibration pose: arms out to the sides (the
@@ -25,10 +26,12 @@ struct Calibration {
 // full body legs straight down.
 bool looks_like_calibration_pose(const Joints2& px, BodyKind body);
 
-// Decides from the take's first frames. Calibrated when the first frame and at least 60 % of the
-// window look like the pose and the dancer held still (every joint within 4 % of the body
-// height of its median). Lengths are the per-link medians over the pose frames, left and right
-// made equal; the scale makes the dancer `dancer_height_m` tall. Allocates nothing.
+// Decides from the take's first frames. A frame is held in the pose when it looks like it and
+// every joint is within 4 % of the body height of its median over those frames. Calibrated when
+// at least 60 % of the window is held in the pose, starting within the window's first fifth.
+// Lengths are the per-link medians over the held frames, left and right made equal; the known
+// pose is the first held frame's (all depths 0); the scale makes the dancer `dancer_height_m`
+// tall. Allocates nothing.
 Calibration calibrate(std::span<const Joints2> window, BodyKind body, double dancer_height_m);
 
 }  // namespace mocap::firmware
