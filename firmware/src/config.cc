@@ -91,6 +91,7 @@ void read_camera(const json& j, CameraConfig& c, std::string* error) {
   r.number("buffers", c.buffers, 2, 32);
   r.boolean("rotate_180", c.rotate_180);
   r.number("stall_timeout_s", c.stall_timeout_s, 0.05, 60);
+  r.number("retry_interval_s", c.retry_interval_s, 0.0, 3600);
   r.refuse_unknown();
 }
 
@@ -206,7 +207,8 @@ json config_to_json(const BoxConfig& c) {
         {"fps", c.camera.fps},
         {"buffers", c.camera.buffers},
         {"rotate_180", c.camera.rotate_180},
-        {"stall_timeout_s", c.camera.stall_timeout_s}}},
+        {"stall_timeout_s", c.camera.stall_timeout_s},
+        {"retry_interval_s", c.camera.retry_interval_s}}},
       {"gpio",
        {{"chip", c.gpio.chip},
         {"record_line", c.gpio.record_line},

@@ -41,7 +41,7 @@ Result<Scenario> parse_scenario(const std::string& text, const std::string& path
   const json j = json::parse(text, nullptr, false);
   if (j.is_discarded() || !j.is_object()) return Error{path + ": expected a JSON object"};
   if (const auto k = unknown_key(j, {"bvh", "map", "duration", "events", "faults", "truth_noise_px",
-                                     "seed", "pixel_format", "joints"});
+                                     "seed", "pixel_format", "joints", "calibration_pose"});
       !k.empty())
     return Error{path + ": unknown key \"" + k + "\""};
   const auto dir = std::filesystem::path(path).parent_path();
@@ -75,6 +75,11 @@ Result<Scenario> parse_scenario(const std::string& text, const std::string& path
     if (!v.is_string() || (v != "tracker" && v != "truth"))
       return Error{path + ": joints: must be \"tracker\" or \"truth\""};
     s.truth_joints = v == "truth";
+  }
+  if (j.contains("calibration_pose")) {
+    if (!j["calibration_pose"].is_boolean())
+      return Error{path + ": calibration_pose: must be true or false"};
+    s.calibration_pose = j["calibration_pose"].get<bool>();
   }
   if (j.contains("seed")) {
     if (!j["seed"].is_number_unsigned()) return Error{path + ": seed: must be a whole number >= 0"};
@@ -131,6 +136,14 @@ Result<Scenario> parse_scenario(const std::string& text, const std::string& path
       fault.seconds = f["seconds"].get<double>();
     } else if (kind == "camera_loss") {
       fault.kind = FaultKind::camera_loss;
+      allowed.insert("seconds");
+      fault.seconds = -1;  // for good
+      if (f.contains("seconds")) {
+        if (!f["seconds"].is_number() || !(f["seconds"].get<double>() > 0))
+          return Error{where + ".seconds: camera_loss takes a duration in seconds > 0 (or none: "
+                               "for good)"};
+        fault.seconds = f["seconds"].get<double>();
+      }
     } else if (kind == "drop_frames") {
       fault.kind = FaultKind::drop_frames;
       allowed.insert("count");

@@ -25,6 +25,17 @@ TEST(Scenario, ParsesEventsAndFaultsWithPathsRelativeToTheFile) {
   EXPECT_EQ(s->faults[0].seconds, 0.5);
   EXPECT_EQ(s->faults[1].count, 4);
   EXPECT_EQ(s->faults[4].kind, FaultKind::kill);
+  EXPECT_EQ(s->faults[2].seconds, -1);  // camera_loss without seconds: for good
+  EXPECT_TRUE(s->calibration_pose);
+}
+
+TEST(Scenario, ACameraLossCanEndAndTheDancerCanSkipTheCalibrationPose) {
+  auto s = parse_scenario(R"({"bvh": "clip.bvh", "duration": 10, "calibration_pose": false,
+    "faults": [{"t": 4, "kind": "camera_loss", "seconds": 2.5}]})",
+                          "s.json");
+  ASSERT_TRUE(s.ok()) << s.error();
+  EXPECT_EQ(s->faults[0].seconds, 2.5);
+  EXPECT_FALSE(s->calibration_pose);
 }
 
 TEST(Scenario, ErrorsNameTheEntry) {
@@ -41,6 +52,9 @@ TEST(Scenario, ErrorsNameTheEntry) {
       {R"({"bvh": "a", "duration": 1, "faults": [{"t": 1, "kind": "kill", "count": 2}]})",
        "unknown key \"count\""},
       {R"({"bvh": "a", "duration": 1, "speed": 2})", "unknown key \"speed\""},
+      {R"({"bvh": "a", "duration": 1, "faults": [{"t": 1, "kind": "camera_loss", "seconds": 0}]})",
+       "faults[0].seconds"},
+      {R"({"bvh": "a", "duration": 1, "calibration_pose": "yes"})", "calibration_pose:"},
   };
   for (const auto& [text, message] : cases) {
     auto s = parse_scenario(text, "s.json");

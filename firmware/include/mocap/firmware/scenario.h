@@ -2,13 +2,16 @@
 // it runs, the button presses and the faults, all at times in seconds from the box's start.
 //   {"bvh": PATH, "map": PATH (optional), "duration": seconds,
 //    "events": [{"t": s, "button": "record"|"mark", "action": "press"|"release"}],
-//    "faults": [{"t": s, "kind": "camera_stall", "seconds": s} | {"t": s, "kind": "camera_loss"} |
+//    "faults": [{"t": s, "kind": "camera_stall", "seconds": s} |
+//               {"t": s, "kind": "camera_loss", "seconds": s (optional: back after s; else for good)} |
 //               {"t": s, "kind": "drop_frames", "count": n} | {"t": s, "kind": "disk_full"} |
 //               {"t": s, "kind": "kill"}],
 //    "truth_noise_px": px (optional, default 1), "seed": n (optional),
 //    "pixel_format": "bgr"|"yuv420" (optional, default bgr: what the simulated camera delivers),
 //    "joints": "tracker"|"truth" (optional, default tracker; truth: the camera's true 2D joints
-//    plus truth_noise_px noise, for tests that need exact joints)}
+//    plus truth_noise_px noise, for tests that need exact joints),
+//    "calibration_pose": true|false (optional, default true: the dancer takes the calibration
+//    pose at every RECORD press; false: dances straight on)}
 // Paths are relative to the scenario file.
 #pragma once
 
@@ -33,7 +36,7 @@ struct ScenarioEvent {
 struct ScenarioFault {
   double t = 0;
   FaultKind kind = FaultKind::kill;
-  double seconds = 0;  // camera_stall
+  double seconds = 0;  // camera_stall; camera_loss (-1: for good)
   int count = 0;       // drop_frames
 };
 
@@ -47,6 +50,7 @@ struct Scenario {
   std::uint64_t seed = 1;
   bool yuv420 = false;
   bool truth_joints = false;  // "joints": "truth": the camera's true joints instead of the tracker
+  bool calibration_pose = true;  // the dancer takes the calibration pose at each RECORD press
 };
 
 // Parses the scenario text; `path` names it in errors and anchors relative paths. Reads the map
