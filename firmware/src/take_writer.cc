@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -61,6 +62,7 @@ TakeWriter::TakeWriter(const WriterOptions& options)
     slot->image.create(options.height, options.width, CV_8UC3);
     video_slots_.push_back(std::move(slot));
   }
+  staged_.resize(video_slots_.size());
   const char* names[3] = {kJoints2dCsv, kJoints3dCsv, kMarkersCsv};
   for (std::size_t i = 0; i < files_.size(); ++i) {
     files_[i].name = names[i];
@@ -143,26 +145,13 @@ bool TakeWriter::push_marker(std::int64_t frame, double t) {
   return push(std::move(item));
 }
 
-bool TakeWriter::push_video(const platform::FrameView& frame, const Joints2& px, bool found,
-                            double t, bool marked) {
-  if (video_slots_.empty()) return false;
-  VideoSlot* slot = video_slots_[static_cast<std::size_t>(next_video_slot_)].get();
-  if (slot->busy.load(std::memory_order_acquire)) {
-    if (!options_.lockstep) {
-      video_dropped_.fetch_add(1, std::memory_order_relaxed);
-      return false;
-    }
-    wait_idle();
-  }
-  if (frame.width != slot->image.cols || frame.height != slot->image.rows) {
-    video_dropped_.fetch_add(1, std::memory_order_relaxed);
-    return false;
-  }
+bool TakeWriter::copy_frame(const platform::FrameView& frame, VideoSlot& slot) {
+  if (frame.width != slot.image.cols || frame.height != slot.image.rows) return false;
   if (frame.format == platform::PixelFormat::bgr24) {
     const cv::Mat src(frame.height, frame.width, CV_8UC3,
                       const_cast<std::uint8_t*>(frame.planes[0]),
                       static_cast<std::size_t>(frame.strides[0]));
-    src.copyTo(slot->image);
+    src.copyTo(slot.image);
   } else {
     // I420 in one block (libcamera's usual layout) converts directly; otherwise the Y plane.
     const bool packed = frame.strides[0] == frame.width &&
@@ -171,28 +160,88 @@ bool TakeWriter::push_video(const platform::FrameView& frame, const Joints2& px,
     if (packed) {
       const cv::Mat src(frame.height * 3 / 2, frame.width, CV_8UC1,
                         const_cast<std::uint8_t*>(frame.planes[0]));
-      cv::cvtColor(src, slot->image, cv::COLOR_YUV2BGR_I420);
+      cv::cvtColor(src, slot.image, cv::COLOR_YUV2BGR_I420);
     } else {
       const cv::Mat y(frame.height, frame.width, CV_8UC1,
                       const_cast<std::uint8_t*>(frame.planes[0]),
                       static_cast<std::size_t>(frame.strides[0]));
-      cv::cvtColor(y, slot->image, cv::COLOR_GRAY2BGR);
+      cv::cvtColor(y, slot.image, cv::COLOR_GRAY2BGR);
     }
   }
-  slot->joints = px;
-  slot->found = found;
+  return true;
+}
+
+bool TakeWriter::stage_video(const platform::FrameView& frame, std::int64_t frame_index, double t,
+                             bool marked) {
+  if (video_slots_.empty() || staged_count_ == staged_.size()) {
+    if (!video_slots_.empty()) video_dropped_.fetch_add(1, std::memory_order_relaxed);
+    return false;
+  }
+  const int index = next_video_slot_;
+  VideoSlot* slot = video_slots_[static_cast<std::size_t>(index)].get();
+  if (slot->busy.load(std::memory_order_acquire)) {
+    // Lockstep waits for the writer; a slot still staged can only be freed by its commit.
+    bool staged = false;
+    for (std::size_t i = 0; i < staged_count_; ++i)
+      staged = staged || staged_[(staged_head_ + i) % staged_.size()] == index;
+    if (!options_.lockstep || staged) {
+      video_dropped_.fetch_add(1, std::memory_order_relaxed);
+      return false;
+    }
+    wait_idle();
+  }
+  if (!copy_frame(frame, *slot)) {
+    video_dropped_.fetch_add(1, std::memory_order_relaxed);
+    return false;
+  }
+  slot->frame = frame_index;
   slot->t = t;
   slot->marked = marked;
   slot->busy.store(true, std::memory_order_release);
-  Item item;
-  item.kind = Kind::video;
-  item.video_slot = next_video_slot_;
+  staged_[(staged_head_ + staged_count_++) % staged_.size()] = index;
   next_video_slot_ = (next_video_slot_ + 1) % static_cast<int>(video_slots_.size());
-  if (!push(std::move(item))) {
-    slot->busy.store(false);
-    return false;
-  }
   return true;
+}
+
+bool TakeWriter::commit_video(std::int64_t frame_index, const Joints2& px, bool found) {
+  while (staged_count_ > 0) {
+    const int index = staged_[staged_head_];
+    VideoSlot& slot = *video_slots_[static_cast<std::size_t>(index)];
+    if (slot.frame > frame_index) return false;  // this frame's image was never staged
+    staged_head_ = (staged_head_ + 1) % staged_.size();
+    --staged_count_;
+    if (slot.frame < frame_index) {  // passed over: no joints came for it
+      slot.busy.store(false, std::memory_order_release);
+      video_dropped_.fetch_add(1, std::memory_order_relaxed);
+      continue;
+    }
+    slot.joints = px;
+    slot.found = found;
+    Item item;
+    item.kind = Kind::video;
+    item.video_slot = index;
+    if (!push(std::move(item))) {
+      slot.busy.store(false);
+      return false;
+    }
+    return true;
+  }
+  return false;
+}
+
+void TakeWriter::drop_staged() {
+  for (; staged_count_ > 0; --staged_count_) {
+    video_slots_[static_cast<std::size_t>(staged_[staged_head_])]->busy.store(false);
+    staged_head_ = (staged_head_ + 1) % staged_.size();
+    video_dropped_.fetch_add(1, std::memory_order_relaxed);
+  }
+}
+
+bool TakeWriter::push_video(const platform::FrameView& frame, const Joints2& px, bool found,
+                            double t, bool marked) {
+  // Joints and image together: any frames still staged are passed over.
+  constexpr std::int64_t kNow = std::numeric_limits<std::int64_t>::max();
+  return stage_video(frame, kNow, t, marked) && commit_video(kNow, px, found);
 }
 
 bool TakeWriter::set_calibration(nlohmann::json calibration) {
@@ -211,6 +260,7 @@ bool TakeWriter::flush() {
 }
 
 bool TakeWriter::close(nlohmann::json end) {
+  drop_staged();
   Item item;
   item.kind = Kind::close;
   item.meta = std::make_shared<const nlohmann::json>(std::move(end));

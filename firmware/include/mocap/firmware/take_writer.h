@@ -70,6 +70,13 @@ class TakeWriter {
   // Copies the frame (converted to BGR) for the review video, with its 2D joints drawn later.
   bool push_video(const platform::FrameView& frame, const Joints2& px, bool found, double t,
                   bool marked);
+  // The same in two steps, for joints that come some frames after their image (the tracker's
+  // smoother): stage_video copies take frame `frame` into a slot and keeps it; commit_video gives
+  // it its joints and queues it. Frames are committed in order; a staged frame that is passed
+  // over (or left at close) is dropped and counted. The writer needs video_slots > the delay.
+  bool stage_video(const platform::FrameView& frame, std::int64_t frame_index, double t,
+                   bool marked);
+  bool commit_video(std::int64_t frame_index, const Joints2& px, bool found);
   // take.json's "calibration" object, once decided.
   bool set_calibration(nlohmann::json calibration);
   bool flush();
@@ -114,6 +121,7 @@ class TakeWriter {
   };
   struct VideoSlot {
     cv::Mat image;
+    std::int64_t frame = -1;  // take frame index (staged frames)
     Joints2 joints{};
     bool found = false;
     bool marked = false;
@@ -145,8 +153,13 @@ class TakeWriter {
   mutable std::mutex mutex_;
   std::condition_variable wake_;  // writer: items arrived
   std::condition_variable idle_;  // frame loop: items done
+  bool copy_frame(const platform::FrameView& frame, VideoSlot& slot);
+  void drop_staged();
+
   std::vector<std::unique_ptr<VideoSlot>> video_slots_;
   int next_video_slot_ = 0;
+  std::vector<int> staged_;  // slots staged and not yet committed, oldest first (a ring)
+  std::size_t staged_head_ = 0, staged_count_ = 0;
 
   // Writer thread only.
   std::array<File, 3> files_;  // joints2d, joints3d, markers
