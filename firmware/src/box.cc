@@ -26,44 +26,7 @@ constexpr std::int64_t kFrameWaitNs = 100 * platform::kNsPerMs;
 // A dancer counts as tracked for this long after the last frame that found one.
 constexpr std::int64_t kFoundHoldNs = 500 * platform::kNsPerMs;
 
-std::string iso_time(std::int64_t unix_ms) {
-  const std::time_t s = static_cast<std::time_t>(unix_ms / 1000);
-  std::tm tm{};
-  gmtime_r(&s, &tm);
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900,
-                tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec,
-                static_cast<int>(unix_ms % 1000));
-  return buf;
-}
-
-PipelineOptions pipeline_options(const BoxConfig& c) {
-  PipelineOptions o;
-  o.body = c.body;
-  o.fps = c.camera.fps;
-  o.lag = c.decoder.lag;
-  o.cost = c.decoder.cost;
-  o.noise_px = c.decoder.noise_px;
-  o.calibrate = c.calibration.enabled;
-  o.calibration_s = c.calibration.seconds;
-  o.dancer_height_m = c.dancer_height_m;
-  o.default_metres_per_pixel = c.metres_per_pixel;
-  o.width = c.camera.width;
-  o.height = c.camera.height;
-  return o;
-}
-
 }  // namespace
-
-std::string take_folder_name(std::int64_t unix_ms) {
-  const std::time_t s = static_cast<std::time_t>(unix_ms / 1000);
-  std::tm tm{};
-  gmtime_r(&s, &tm);
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "take-%04d%02d%02d-%02d%02d%02d", tm.tm_year + 1900, tm.tm_mon + 1,
-                tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec);
-  return buf;
-}
 
 void Box::request_stop() { g_stop_requested.store(true); }
 
@@ -74,17 +37,15 @@ Box::Box(const BoxConfig& config, BoxDevices devices, BoxHooks hooks)
       machine_(platform::to_ns(config.gpio.hold_to_shutdown_s)),
       debouncers_{platform::Debouncer(platform::to_ns(config.gpio.debounce_ms * 1e-3)),
                   platform::Debouncer(platform::to_ns(config.gpio.debounce_ms * 1e-3))} {
-  PipelineOptions po = pipeline_options(config);
-  po.unary_costs = devices_.unary_costs;
-  pipeline_ = std::make_unique<TakePipeline>(po);
+  const int delay = devices_.joints ? devices_.joints->delay() : 0;
   WriterOptions wo;
   wo.width = config.camera.width;
   wo.height = config.camera.height;
   wo.lockstep = hooks_.lockstep;
-  wo.video_slots = config.take.review_video ? 6 : 0;
+  // Frames wait in their slots for their joints (the source's delay), then for the encoder.
+  wo.video_slots = config.take.review_video ? 6 + delay : 0;
   writer_ = std::make_unique<TakeWriter>(wo);
-  rows_.resize(static_cast<std::size_t>(pipeline_->max_rows_per_push()));
-  frame_t_.resize(static_cast<std::size_t>(pipeline_->max_rows_per_push() + 64));
+  recorder_ = std::make_unique<TakeRecorder>(config, devices_.unary_costs, delay, *writer_);
   if (!hooks_.log)
     hooks_.log = [](const char* line) {
       std::fputs(line, stdout);
@@ -175,6 +136,10 @@ int Box::run() {
     } else if (devices_.camera && machine_.fault() != FaultCause::camera) {
       log("camera lost: %s", devices_.camera->error().c_str());
       perform(machine_.camera_lost(), now, "camera_loss");
+      next_camera_retry_ns_ = now + platform::to_ns(config_.camera.retry_interval_s);
+    } else if (devices_.camera && config_.camera.retry_interval_s > 0 &&
+               now >= next_camera_retry_ns_) {
+      retry_camera(now);
     }
     if (devices_.camera) {
       const std::int64_t dropped = devices_.camera->stats().dropped;
@@ -222,6 +187,19 @@ int Box::run() {
     if (std::system(config_.shutdown_command.c_str()) != 0) log("shutdown command failed");
   }
   return 0;
+}
+
+void Box::retry_camera(std::int64_t now) {
+  next_camera_retry_ns_ = now + platform::to_ns(config_.camera.retry_interval_s);
+  if (auto s = devices_.camera->reopen(); !s) {
+    log("camera still lost: %s (next try in %.1f s)", s.error().c_str(),
+        config_.camera.retry_interval_s);
+    return;
+  }
+  log("camera back");
+  last_frame_ns_ = now;
+  stalled_ = false;
+  perform(machine_.camera_started(), now, "camera_back");
 }
 
 void Box::read_buttons(std::int64_t now) {
@@ -272,113 +250,69 @@ void Box::perform(Action a, std::int64_t t_ns, const char* reason) {
 }
 
 void Box::start_take(std::int64_t t_ns) {
-  const std::int64_t unix_ms = wall_start_ms_ + (t_ns - start_ns_) / platform::kNsPerMs;
-  std::string name = take_folder_name(unix_ms);
-  std::error_code ec;
-  for (int n = 2; std::filesystem::exists(config_.output_dir + "/" + name, ec) ||
-                  config_.output_dir + "/" + name == last_take_dir_;
-       ++n)
-    name = take_folder_name(unix_ms) + "-" + std::to_string(n);
-  TakeStart start;
-  start.dir = config_.output_dir + "/" + name;
-  start.body = config_.body;
-  start.fps = config_.camera.fps;
-  start.review_video = config_.take.review_video;
-  start.doc = {
-      {"software_version", MOCAP_VERSION},
-      {"start_time", iso_time(unix_ms)},
-      {"frame_rate", config_.camera.fps},
-      {"resolution", {config_.camera.width, config_.camera.height}},
-      {"camera", devices_.camera ? devices_.camera->name() : ""},
-      {"joints_source", devices_.joints ? devices_.joints->name() : ""},
-      {"pose_prior", devices_.prior_path},
-      {"body", std::string(body_name(config_.body))},
-      {"units",
-       {{"joints2d", "px, u right, v down"},
-        {"joints3d", "m, x right, y up, z toward the camera"}}},
-      {"time_base",
-       "frame 0 is the first frame at or after the RECORD press; t is seconds since "
-       "the press"},
-      {"config", config_to_json(config_)},
-      {"calibration", {{"calibrated", false}, {"pending", true}}},
-  };
-  writer_->open(std::move(start));
-  pipeline_->begin_take();
+  TakeInfo info;
+  info.software_version = MOCAP_VERSION;
+  info.start_unix_ms = wall_start_ms_ + (t_ns - start_ns_) / platform::kNsPerMs;
+  info.frame_rate = config_.camera.fps;
+  info.camera = devices_.camera ? devices_.camera->name() : "";
+  info.joints_source = devices_.joints ? devices_.joints->name() : "";
+  info.pose_prior = devices_.prior_path;
+  last_take_dir_ = unique_take_dir(config_.output_dir, info.start_unix_ms, last_take_dir_);
+  recorder_->begin(last_take_dir_, take_start_doc(config_, info));
   recording_ = true;
   take_start_ns_ = t_ns;
-  take_frames_ = 0;
   take_dropped_start_ = devices_.camera ? devices_.camera->stats().dropped : 0;
-  last_flush_t_ = 0;
   pending_mark_count_ = 0;
   marks_ = 0;
-  calibration_sent_ = false;
   leds_.calibrating = config_.calibration.enabled;
-  last_take_dir_ = config_.output_dir + "/" + name;
   ++stats_.takes;
   log("take started: %s", last_take_dir_.c_str());
 }
 
-void Box::emit_rows(int n) {
-  for (int i = 0; i < n; ++i) {
-    const Pose3Row& r = rows_[static_cast<std::size_t>(i)];
-    writer_->push_joints3d(r.frame, frame_t_[static_cast<std::size_t>(r.frame) % frame_t_.size()],
-                           r.joints_m, r.confidence);
-  }
-  if (!calibration_sent_ && pipeline_->calibration_decided()) {
-    calibration_sent_ = true;
-    leds_.calibrating = false;
-    const Calibration& c = pipeline_->calibration();
-    nlohmann::json j = {{"calibrated", c.calibrated},
-                        {"pose_frames", c.pose_frames},
-                        {"window_frames", c.window_frames},
-                        {"metres_per_pixel", pipeline_->metres_per_pixel()}};
-    if (c.calibrated) {
-      nlohmann::json lengths, lengths_px;
-      for (int l = 0; l < link_count(config_.body); ++l) {
-        lengths[link_name(l)] =
-            c.lengths.px[static_cast<std::size_t>(l)] * pipeline_->metres_per_pixel();
-        lengths_px[link_name(l)] = c.lengths.px[static_cast<std::size_t>(l)];
-      }
-      j["link_lengths_m"] = lengths;
-      j["link_lengths_px"] = lengths_px;
-    }
-    writer_->set_calibration(std::move(j));
-    log(c.calibrated ? "calibrated (%d of %d frames in the pose)"
-                     : "no calibration pose (%d of %d frames): lengths estimated online",
-        c.pose_frames, c.window_frames);
-  }
-}
-
 void Box::stop_take(const char* reason) {
   if (!recording_) return;
-  int n = 0;
-  do {
-    n = pipeline_->finish(rows_);
-    emit_rows(n);
-  } while (n == static_cast<int>(rows_.size()));
   // Marks pressed after the last frame belong to no frame of this take.
   pending_mark_count_ = 0;
   const std::int64_t dropped =
       (devices_.camera ? devices_.camera->stats().dropped : 0) - take_dropped_start_;
+  const std::int64_t frames = recorder_->frames();
   const WriterStats ws = writer_->stats();
-  writer_->close({{"stop_reason", reason},
-                  {"dropped_frames", dropped},
-                  {"frames_seen", take_frames_},
-                  {"writer_overruns", ws.ring_overruns},
-                  {"review_video_dropped", ws.video_dropped}});
+  recorder_->finish(devices_.joints, {{"stop_reason", reason},
+                                       {"dropped_frames", dropped},
+                                       {"frames_seen", frames},
+                                       {"writer_overruns", ws.ring_overruns},
+                                       {"review_video_dropped", ws.video_dropped}});
+  note_calibration();  // a take shorter than the calibration window decides at its end
   recording_ = false;
   leds_.calibrating = false;
-  log("take stopped (%s): %lld frames, %lld dropped", reason, static_cast<long long>(take_frames_),
+  log("take stopped (%s): %lld frames, %lld dropped", reason, static_cast<long long>(frames),
       static_cast<long long>(dropped));
+}
+
+void Box::note_calibration() {
+  if (!leds_.calibrating || !recorder_->calibration_decided()) return;
+  leds_.calibrating = false;
+  const Calibration& c = recorder_->calibration();
+  log(c.calibrated ? "calibrated (%d of %d frames in the pose)"
+                   : "no calibration pose (%d of %d frames): lengths estimated online",
+      c.pose_frames, c.window_frames);
 }
 
 void Box::process(const platform::FrameView& frame) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::int64_t waited0 = writer_->lockstep_wait_ns();
-  devices_.joints->locate(frame, tracked_);
-  if (tracked_.found) last_found_ns_ = frame.timestamp_ns;
-  leds_.dancer_found = frame.timestamp_ns - last_found_ns_ < kFoundHoldNs;
   if (recording_ && frame.timestamp_ns >= take_start_ns_) take_frame(frame);
+  // The joints may be an earlier frame's (the tracker's smoother): the recorder pairs them up.
+  if (devices_.joints->locate(frame, tracked_)) {
+    if (tracked_.found) last_found_ns_ = frame.timestamp_ns;  // known now, whatever its frame
+    if (recording_) recorder_->add_joints(tracked_);
+    note_calibration();
+  }
+  leds_.dancer_found = frame.timestamp_ns - last_found_ns_ < kFoundHoldNs;
+  // After the frame went to the joints source, so that the take's last frame has its joints.
+  if (recording_ &&
+      platform::seconds(frame.timestamp_ns - take_start_ns_) >= config_.take.max_seconds)
+    perform(machine_.take_limit(), frame.timestamp_ns, "max_length");
   // The frame's own work; in simulation, minus the time it waited for the lockstep writer.
   const double us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() -
@@ -391,9 +325,8 @@ void Box::process(const platform::FrameView& frame) {
 }
 
 void Box::take_frame(const platform::FrameView& frame) {
-  const std::int64_t k = take_frames_++;
+  const std::int64_t k = recorder_->frames();
   const double t = platform::seconds(frame.timestamp_ns - take_start_ns_);
-  frame_t_[static_cast<std::size_t>(k) % frame_t_.size()] = t;
   bool marked = false;
   // A mark belongs to the first frame at or after its press.
   int kept = 0;
@@ -407,16 +340,7 @@ void Box::take_frame(const platform::FrameView& frame) {
     }
   }
   pending_mark_count_ = kept;
-  writer_->push_joints2d(k, t, tracked_.joints, tracked_.confidence);
-  emit_rows(pipeline_->push(tracked_, rows_));
-  if (config_.take.review_video)
-    writer_->push_video(frame, tracked_.joints, tracked_.found, t, marked);
-  if (t - last_flush_t_ >= config_.take.flush_interval_s) {
-    writer_->flush();
-    last_flush_t_ = t;
-  }
-  if (t >= config_.take.max_seconds)
-    perform(machine_.take_limit(), frame.timestamp_ns, "max_length");
+  recorder_->add_frame(frame, t, marked);
 }
 
 void Box::update_leds(std::int64_t now) {

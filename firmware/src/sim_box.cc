@@ -27,6 +27,30 @@ MemoryUse memory_use() {
   return m;
 }
 
+namespace {
+
+// Hands each frame's truth to a test, then the frame to the real source.
+class TruthTap final : public JointsSource {
+ public:
+  TruthTap(JointsSource& inner, const platform::SimCamera& camera,
+           std::function<void(const platform::FrameView&, const platform::SimTruth&)> tap)
+      : inner_(inner), camera_(camera), tap_(std::move(tap)) {}
+  bool locate(const platform::FrameView& frame, TrackedFrame& out) override {
+    tap_(frame, camera_.truth(frame.slot));
+    return inner_.locate(frame, out);
+  }
+  bool flush(TrackedFrame& out) override { return inner_.flush(out); }
+  int delay() const override { return inner_.delay(); }
+  const char* name() const override { return inner_.name(); }
+
+ private:
+  JointsSource& inner_;
+  const platform::SimCamera& camera_;
+  std::function<void(const platform::FrameView&, const platform::SimTruth&)> tap_;
+};
+
+}  // namespace
+
 int run_sim_box(BoxConfig config, const SimRunOptions& options) {
   auto scenario = load_scenario(options.scenario_path);
   if (!scenario) {
@@ -63,7 +87,8 @@ int run_sim_box(BoxConfig config, const SimRunOptions& options) {
     std::fprintf(stderr, "mocapbox: %s: %s\n", scenario->bvh_path.c_str(), dancer.error().c_str());
     return 1;
   }
-  // The dancer takes the calibration pose at every RECORD press (as debounced by the box).
+  // The dancer takes the calibration pose at every RECORD press (as debounced by the box), unless
+  // the scenario says not to.
   std::vector<platform::ButtonEdge> script;
   for (const auto& e : scenario->events)
     script.push_back({e.button, e.press, platform::to_ns(e.t)});
@@ -76,7 +101,7 @@ int run_sim_box(BoxConfig config, const SimRunOptions& options) {
     for (const auto& e : sorted)
       if (e.button == platform::Button::record)
         if (auto c = record.on_edge(e.pressed, e.t_ns); c && c->pressed) presses.push_back(c->t_ns);
-    dancer->set_calibration_times(std::move(presses));
+    if (scenario->calibration_pose) dancer->set_calibration_times(std::move(presses));
   }
 
   platform::SimCameraFaults camera_faults;
@@ -88,7 +113,10 @@ int run_sim_box(BoxConfig config, const SimRunOptions& options) {
         camera_faults.stalls.push_back({t, platform::to_ns(f.seconds)});
         break;
       case FaultKind::camera_loss:
-        if (camera_faults.loss_ns < 0 || t < camera_faults.loss_ns) camera_faults.loss_ns = t;
+        if (camera_faults.loss_ns < 0 || t < camera_faults.loss_ns) {  // the first one counts
+          camera_faults.loss_ns = t;
+          camera_faults.loss_duration_ns = f.seconds > 0 ? platform::to_ns(f.seconds) : -1;
+        }
         break;
       case FaultKind::drop_frames: camera_faults.drops.push_back({t, f.count}); break;
       case FaultKind::disk_full: disk_full_at.push_back(t); break;
@@ -178,7 +206,10 @@ int run_sim_box(BoxConfig config, const SimRunOptions& options) {
   devices.camera = &camera;
   devices.gpio = &gpio;
   devices.clock = &clock;
-  devices.joints = joints.get();
+  std::unique_ptr<TruthTap> tap;
+  if (options.on_camera_frame)
+    tap = std::make_unique<TruthTap>(*joints, camera, options.on_camera_frame);
+  devices.joints = tap ? static_cast<JointsSource*>(tap.get()) : joints.get();
   devices.unary_costs = (*models)->unary_costs;
   devices.prior_path = (*models)->prior_path;
   Box box(config, devices, hooks);

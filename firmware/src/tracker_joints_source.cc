@@ -30,7 +30,10 @@ Result<std::unique_ptr<TrackerJointsSource>> TrackerJointsSource::create(
 
 TrackerJointsSource::TrackerJointsSource(std::unique_ptr<tracking::Tracker> tracker, BodyKind body,
                                          int lag)
-    : tracker_(std::move(tracker)), smoother_({body, lag}), lag_(lag) {}
+    : tracker_(std::move(tracker)),
+      smoother_({body, lag}),
+      ids_(static_cast<std::size_t>(lag + 2)),
+      lag_(lag) {}
 
 Status TrackerJointsSource::learn_background(const platform::FrameView& empty_hall) {
   if (auto s = tracker_->learn_background(image_view(empty_hall)); !s)
@@ -39,23 +42,39 @@ Status TrackerJointsSource::learn_background(const platform::FrameView& empty_ha
   return Ok{};
 }
 
-void TrackerJointsSource::locate(const platform::FrameView& frame, TrackedFrame& out) {
-  out.found = false;
-  out.confidence.fill(0.0f);
-  out.evidence.clear();
-  if (!background_) {  // the box's first frame: the empty hall
-    if (learn_background(frame)) return;
-    background_ = true;  // a frame the tracker refuses: track() reports it below
-  }
-  if (!tracker_->track(image_view(frame), raw_)) {
-    ++errors_;
-    return;
-  }
-  if (!smoother_.push(raw_, smooth_)) return;  // the first `lag` frames
+void TrackerJointsSource::hand_on(TrackedFrame& out) {
+  const FrameId& id = ids_[static_cast<std::size_t>(handed_++ % static_cast<std::int64_t>(ids_.size()))];
+  out.sequence = id.sequence;
+  out.timestamp_ns = id.timestamp_ns;
   out.joints = smooth_.joints.joints;
   out.confidence = smooth_.joints.confidence;
   out.evidence = smooth_.evidence;
+  out.found = false;
   for (float c : out.confidence) out.found = out.found || c > 0;
+}
+
+bool TrackerJointsSource::locate(const platform::FrameView& frame, TrackedFrame& out) {
+  // The box's first frame is the empty hall (a frame the tracker refuses: track() says so below).
+  if (!background_) background_ = true, (void)learn_background(frame);
+  if (!tracker_->track(image_view(frame), raw_)) {
+    // Still one frame in the smoother, with nothing seen, so that every frame comes out.
+    ++errors_;
+    raw_.joints.confidence.fill(0.0f);
+    raw_.joints.flags.fill(tracking::JointFlag::lost);
+    raw_.evidence.clear();
+    raw_.all_parts_found = false;
+  }
+  ids_[static_cast<std::size_t>(pushed_++ % static_cast<std::int64_t>(ids_.size()))] = {
+      frame.sequence, frame.timestamp_ns};
+  if (!smoother_.push(raw_, smooth_)) return false;  // the first `lag` frames
+  hand_on(out);
+  return true;
+}
+
+bool TrackerJointsSource::flush(TrackedFrame& out) {
+  if (!smoother_.flush(smooth_)) return false;
+  hand_on(out);
+  return true;
 }
 
 }  // namespace mocap::firmware

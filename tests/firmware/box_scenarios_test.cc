@@ -213,6 +213,53 @@ TEST(BoxScenario, CameraLossMidTakeFinishesTheTakeAndLightsFault) {
   EXPECT_EQ(j["frames_3d"], 60);
 }
 
+TEST(BoxScenario, ACameraThatComesBackIsReopenedAndTheBoxIsReadyAgain) {
+  const auto dir = scratch_dir();
+  json events = json::array();
+  click(events, 1.0, "record");
+  click(events, 7.5, "record");  // the next take, once the camera is back
+  click(events, 8.5, "record");
+  // Lost at 3 s for 3 s; the box tries every 2 s: at 5 s (still gone), at 7 s (back).
+  const auto r = run_scenario(
+      dir,
+      scenario(9, events, json::array({{{"t", 3.0}, {"kind", "camera_loss"}, {"seconds", 3.0}}})),
+      config_arg(dir));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto lost = r.out.find("camera lost");
+  const auto still = r.out.find("[    5.000] camera still lost");
+  const auto back = r.out.find("[    7.000] camera back");
+  ASSERT_NE(lost, std::string::npos) << r.out;
+  ASSERT_NE(still, std::string::npos) << r.out;
+  ASSERT_NE(back, std::string::npos) << r.out;
+  EXPECT_LT(lost, still);
+  EXPECT_LT(still, back);
+  EXPECT_NE(r.out.find("[    7.000] state ready", back), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("LED FAULT off", back), std::string::npos) << r.out;
+  const auto t = takes(dir);
+  ASSERT_EQ(t.size(), 2u) << r.out;
+  const json first = take_json(t[0]), second = take_json(t[1]);
+  EXPECT_EQ(first["stop_reason"], "camera_loss");
+  EXPECT_EQ(first["frames"], 60);  // kept: 1 s to 3 s
+  EXPECT_TRUE(second["complete"].get<bool>());
+  EXPECT_EQ(second["stop_reason"], "record_button");
+  EXPECT_EQ(second["frames"], 30);
+  EXPECT_EQ(second["frames_3d"], 30);
+  EXPECT_EQ(second["dropped_frames"], 0);  // frames never made while it was away are not drops
+}
+
+TEST(BoxScenario, WithRetriesOffALostCameraStaysAFault) {
+  const auto dir = scratch_dir();
+  json events = json::array();
+  click(events, 5.0, "record");  // ignored: no camera
+  const auto r = run_scenario(
+      dir,
+      scenario(6, events, json::array({{{"t", 1.0}, {"kind", "camera_loss"}, {"seconds", 1.0}}})),
+      config_arg(dir, {{"camera", {{"retry_interval_s", 0}}}}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.find("camera back"), std::string::npos) << r.out;
+  EXPECT_TRUE(takes(dir).empty()) << r.out;
+}
+
 TEST(BoxScenario, BouncingButtonsCountAsOnePressEach) {
   const auto dir = scratch_dir();
   json events = json::array();

@@ -15,7 +15,8 @@
 #include "mocap/firmware/joints_source.h"
 #include "mocap/firmware/led_patterns.h"
 #include "mocap/firmware/state_machine.h"
-#include "mocap/firmware/take_pipeline.h"
+#include "mocap/firmware/take_naming.h"
+#include "mocap/firmware/take_recorder.h"
 #include "mocap/firmware/take_writer.h"
 #include "mocap/platform/camera.h"
 #include "mocap/platform/clock.h"
@@ -78,7 +79,8 @@ class Box {
   void stop_take(const char* reason);
   void process(const platform::FrameView& frame);
   void take_frame(const platform::FrameView& frame);
-  void emit_rows(int n);
+  void note_calibration();
+  void retry_camera(std::int64_t now);
   void read_buttons(std::int64_t now);
   void update_leds(std::int64_t now);
 
@@ -87,12 +89,10 @@ class Box {
   BoxHooks hooks_;
   BoxStateMachine machine_;
   BoxState logged_state_ = BoxState::starting;
-  std::unique_ptr<TakePipeline> pipeline_;
   std::unique_ptr<TakeWriter> writer_;
+  std::unique_ptr<TakeRecorder> recorder_;
   std::array<platform::Debouncer, platform::kButtonCount> debouncers_;
   std::array<platform::ButtonEdge, 64> edges_{};
-  std::vector<Pose3Row> rows_;
-  std::vector<double> frame_t_;  // take frame times by frame % size, for the 3D rows
   TrackedFrame tracked_{};
   LedInputs leds_{};
   std::array<bool, platform::kLedCount> led_state_{};
@@ -101,13 +101,10 @@ class Box {
   // The take in progress.
   bool recording_ = false;
   std::int64_t take_start_ns_ = 0;
-  std::int64_t take_frames_ = 0;
   std::int64_t take_dropped_start_ = 0;
-  double last_flush_t_ = 0;
   std::array<std::int64_t, 256> pending_marks_{};  // press times waiting for their frame
   int pending_mark_count_ = 0;
   std::int64_t marks_ = 0;
-  bool calibration_sent_ = false;
   std::int64_t takes_closed_seen_ = 0;
 
   std::int64_t start_ns_ = 0;
@@ -116,12 +113,10 @@ class Box {
   std::int64_t last_found_ns_ = INT64_MIN / 2;
   std::int64_t last_dropped_ = 0;
   bool stalled_ = false;
+  std::int64_t next_camera_retry_ns_ = 0;  // after a camera loss
   BoxStats stats_{};
   double frame_us_sum_ = 0;
   std::string last_take_dir_;
 };
-
-// The take folder name for a start time (ms since the epoch, UTC): take-YYYYMMDD-HHMMSS.
-std::string take_folder_name(std::int64_t unix_ms);
 
 }  // namespace mocap::firmware

@@ -9,6 +9,7 @@
 #include "mocap/firmware/box.h"
 #include "mocap/firmware/config.h"
 #include "mocap/firmware/scenario.h"
+#include "mocap/platform/sim_camera.h"
 
 namespace mocap::firmware {
 
@@ -19,6 +20,8 @@ struct SimRunOptions {
   // Called with the box before it runs (tests: allocation counting).
   std::function<void(Box&)> before_run;
   BoxHooks hooks;  // after_frame / log, for tests
+  // Tests: every camera frame with its truth, before the joints source sees it.
+  std::function<void(const platform::FrameView&, const platform::SimTruth&)> on_camera_frame;
 };
 
 // Runs the scenario. Returns the exit status (0 when the scenario ends); errors in the scenario

@@ -3,12 +3,13 @@
 // learn_background() (the simulated platform renders one empty frame), or else from the first
 // frame the source sees (the box at start-up, before the dancer steps in).
 //
-// The smoother gives frame k - lag at frame k, so the joints handed on for a frame are those of
-// the frame `lag` frames before it (delay() frames; the first `lag` frames of a take are not
-// found, zero confidence).
+// The smoother gives frame k - lag at frame k: locate() hands on the joints of the frame `lag`
+// frames before, naming it (sequence, timestamp), and flush() the frames still in the smoother.
+// A frame the tracker refuses still comes out (zero confidence), so frames and joints pair up.
 #pragma once
 
 #include <memory>
+#include <vector>
 
 #include "mocap/core/result.h"
 #include "mocap/core/tracking/tracker.h"
@@ -24,18 +25,25 @@ class TrackerJointsSource final : public JointsSource {
                                                              const tracking::SkinModel& skin);
 
   Status learn_background(const platform::FrameView& empty_hall);
-  void locate(const platform::FrameView& frame, TrackedFrame& out) override;
+  bool locate(const platform::FrameView& frame, TrackedFrame& out) override;
+  bool flush(TrackedFrame& out) override;
+  int delay() const override { return lag_; }
   const char* name() const override { return "tracker"; }
-  int delay() const { return lag_; }
-  // Frames the tracker refused (bad frames); the last error.
+  // Frames the tracker refused (bad frames).
   long long errors() const { return errors_; }
 
  private:
+  struct FrameId {
+    std::int64_t sequence = -1, timestamp_ns = 0;
+  };
   TrackerJointsSource(std::unique_ptr<tracking::Tracker> tracker, BodyKind body, int lag);
+  void hand_on(TrackedFrame& out);
 
   std::unique_ptr<tracking::Tracker> tracker_;
   tracking::FixedLagSmoother smoother_;
   tracking::TrackedFrame raw_, smooth_;
+  std::vector<FrameId> ids_;  // the frames in the smoother, by push count % size
+  std::int64_t pushed_ = 0, handed_ = 0;
   int lag_;
   bool background_ = false;
   long long errors_ = 0;

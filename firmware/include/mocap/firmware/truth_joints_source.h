@@ -19,8 +19,10 @@ class TruthJointsSource final : public JointsSource {
         rng_(seed),
         noisy_(noise_px > 0) {}
 
-  void locate(const platform::FrameView& frame, TrackedFrame& out) override {
+  bool locate(const platform::FrameView& frame, TrackedFrame& out) override {
     const platform::SimTruth& truth = camera_.truth(frame.slot);
+    out.sequence = frame.sequence;
+    out.timestamp_ns = frame.timestamp_ns;
     for (std::size_t j = 0; j < out.joints.size(); ++j) {
       out.joints[j] = truth.joints2[j];
       if (noisy_) out.joints[j] += Eigen::Vector2f(noise_(rng_), noise_(rng_));
@@ -28,6 +30,7 @@ class TruthJointsSource final : public JointsSource {
     }
     out.evidence.clear();
     out.found = true;
+    return true;
   }
   const char* name() const override { return "sim truth"; }
 
