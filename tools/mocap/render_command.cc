@@ -23,7 +23,7 @@ namespace mocap::cli {
 namespace {
 struct RenderArgs {
   std::string bvh, out, truth, map_path, body = "upper", skin = "medium", costume = "magenta";
-  std::string size = "640x480", format = "bgr", png;
+  std::string size = "640x480", format = "bgr", png, empty_hall;
   int frames = 0, png_frame = 0;
   bool calibrate = false;
   sim::CameraOptions camera;
@@ -83,6 +83,25 @@ void write_truth_row(std::ostream& csv, int frame, const sim::FrameTruth& t, Bod
   csv << '\n';
 }
 
+// The hall as the same camera sees it without the dancer (far off stage): the background a box
+// learns at start-up, for `mocap process --background`.
+Status write_empty_hall(const RenderArgs& a) {
+  Joints3 off_stage = sim::zero_joints();
+  for (auto& p : off_stage) p = Eigen::Vector3f(-1e5f, 0, 0);
+  const sim::StillPose still(off_stage, 1.0);
+  auto camera = sim::SimulatedCamera::create(a.camera, still);
+  if (!camera) return Error{camera.error()};
+  cv::Mat frame = camera->allocate_frame(), bgr;
+  sim::FrameTruth truth = camera->allocate_truth();
+  if (Status s = camera->capture(frame, truth); !s) return s;
+  if (a.camera.format == sim::PixelFormat::yuv420)
+    cv::cvtColor(frame, bgr, cv::COLOR_YUV2BGR_I420);
+  else
+    bgr = frame;
+  if (!cv::imwrite(a.empty_hall, bgr)) return Error{"cannot write PNG '" + a.empty_hall + "'"};
+  return Ok{};
+}
+
 int run_render_command(RenderArgs& a) {
   const BodyKind body = *body_from_name(a.body);
   const auto size = parse_size(a.size);
@@ -108,6 +127,8 @@ int run_render_command(RenderArgs& a) {
                                              : static_cast<const sim::PoseSource&>(clip);
   auto camera = sim::SimulatedCamera::create(a.camera, poses);
   if (!camera) return fail(camera.error());
+  if (!a.empty_hall.empty())
+    if (Status s = write_empty_hall(a); !s) return fail(s.error());
 
   cv::VideoWriter video;
   video.open(a.out, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), a.camera.fps,
@@ -186,6 +207,8 @@ Command add_render_command(CLI::App& app) {
       ->check(CLI::Range(0.0, 0.5));
   render->add_flag("--calibrate", a->calibrate, "stand in the T-pose for 1 s first, as the box");
   render->add_option("--png", a->png, "also write one frame as a PNG");
+  render->add_option("--empty-hall", a->empty_hall,
+                     "also write the hall without the dancer as a PNG (mocap process --background)");
   render->add_option("--png-frame", a->png_frame, "which frame --png writes (default 0)")
       ->check(CLI::Range(0, 10000000));
   return {render, [a] { return run_render_command(*a); }};
