@@ -82,22 +82,14 @@ set_tests_properties(mocap_cli.track_eval_on_fixture PROPERTIES PASS_REGULAR_EXP
 mocap_test_suite(mocap_platform_device_tests platform_devices mocap_sim_camera mocap_libcamera mocap_gpiod mocap_video_file)
 mocap_test_suite(mocap_firmware_tests firmware mocap_firmware_sim)
 target_compile_definitions(mocap_firmware_tests PRIVATE MOCAP_BOX_BINARY="$<TARGET_FILE:mocapbox>"
+                           MOCAP_CLI_BINARY="$<TARGET_FILE:mocap>"
                            MOCAP_FIRMWARE_DIR="${PROJECT_SOURCE_DIR}/firmware")
-add_dependencies(mocap_firmware_tests mocapbox)
+add_dependencies(mocap_firmware_tests mocapbox mocap)
 mocap_test_suite(mocap_box_alloc_tests firmware_alloc mocap_firmware_sim mocap_eval)
 target_compile_definitions(mocap_box_alloc_tests PRIVATE MOCAP_BOX_BINARY="$<TARGET_FILE:mocapbox>")
 
-# `mocap process` on a rendered video with its truth (the tracker's stand-in): one take written.
-add_test(NAME mocap_cli.process_render_input COMMAND mocap render --bvh ${MOCAP_FIXTURES_DIR}/cmu_05_02_excerpt.bvh
-         --out ${CMAKE_BINARY_DIR}/process-test.avi --truth ${CMAKE_BINARY_DIR}/process-test.csv --frames 40 --body full)
-set_tests_properties(mocap_cli.process_render_input PROPERTIES FIXTURES_SETUP process_input)
-add_test(NAME mocap_cli.process_writes_a_take COMMAND ${CMAKE_COMMAND} -E env sh -c
-         "rm -rf '${CMAKE_BINARY_DIR}/process-out' && '$<TARGET_FILE:mocap>' process '${CMAKE_BINARY_DIR}/process-test.avi' --truth '${CMAKE_BINARY_DIR}/process-test.csv' --out '${CMAKE_BINARY_DIR}/process-out' && cat '${CMAKE_BINARY_DIR}'/process-out/take-*/take.json")
-set_tests_properties(mocap_cli.process_writes_a_take PROPERTIES FIXTURES_REQUIRED process_input
-                     PASS_REGULAR_EXPRESSION "\"frames\": 40,.*\"frames_3d\": 40")
-add_test(NAME mocap_cli.process_without_tracker_says_so COMMAND mocap process ${CMAKE_BINARY_DIR}/process-test.avi --out ${CMAKE_BINARY_DIR}/process-out2)
-set_tests_properties(mocap_cli.process_without_tracker_says_so PROPERTIES FIXTURES_REQUIRED process_input
-                     WILL_FAIL TRUE)
+# `mocap process` on a rendered video: tests/firmware/process_command_test.cc (the tracker, the
+# take layout, the frame count, missing and corrupt videos).
 
 # End to end through the decoder twice (without and with the image's depth evidence), with priors.
 # Plain regexes: CMake's matcher backtracks badly on alternations over long output.

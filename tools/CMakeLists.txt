@@ -15,7 +15,7 @@ install(TARGETS mocap RUNTIME DESTINATION bin)
 # `mocap bench` decodes the bundled CMU clip unless told otherwise; installed beside the tool.
 install(FILES ${PROJECT_SOURCE_DIR}/tests/fixtures/cmu_05_02.bvh
         DESTINATION share/mocapbox/clips)
-target_compile_definitions(mocap PRIVATE
+target_compile_definitions(mocap PRIVATE MOCAP_VERSION="${PROJECT_VERSION}"
   MOCAP_DEFAULT_CLIP="${PROJECT_SOURCE_DIR}/tests/fixtures/cmu_05_02.bvh")
 # The learned pose prior the box loads at start-up (docs/PRIOR.md).
 install(FILES ${PROJECT_SOURCE_DIR}/data/prior/cmu_pose_prior.bin DESTINATION share/mocapbox/prior)

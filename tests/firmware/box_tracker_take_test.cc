@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "box_test_support.h"
+#include "mocap/core/scene.h"
 #include "mocap/firmware/sim_box.h"
 #include "mocap/platform/sim_dancer.h"
 
@@ -186,7 +187,8 @@ TEST(BoxTrackerTake, TheCalibrationPoseGivesTheDancersLinkLengths) {
     const double w = chain(want, links);
     EXPECT_NEAR(chain(got, links), w, 0.03 * w) << link_name(*links.begin());
   }
-  EXPECT_NE(c["metres_per_pixel"].get<double>(), BoxConfig{}.metres_per_pixel);
+  // The scale from the dancer's height: the simulated camera's own (kMmPerPx) within 3 %.
+  EXPECT_NEAR(c["metres_per_pixel"].get<double>(), kMmPerPx / 1000.0, 0.03 * kMmPerPx / 1000.0);
 }
 
 TEST(BoxTrackerTake, WithoutTheCalibrationPoseTheTakeIsNotCalibrated) {

@@ -1,104 +1,44 @@
-// `mocap process VIDEO --out DIR`: the box's per-frame pipeline on a recorded video, writing one
-// take in the box's layout (take.json, joints2d.csv, joints3d.csv, take.bvh, review video).
-//
-// The 2D joints come from the tracker once it lands (the tracking issue); until then `--truth`
-// reads them from the truth CSV that `mocap render --truth` writes beside a rendered video.
+// `mocap process VIDEO --out DIR`: the box's pipeline on a recorded video (the tracker, its
+// fixed-lag smoother, the take pipeline and the take writer, through the same TakeRecorder as the
+// box), writing one take in the box's layout (take.json, joints2d.csv, joints3d.csv, take.bvh,
+// review video). Frame 0 is the video's first frame. `--truth CSV` (from `mocap render --truth`)
+// also scores the take's 2D joints against it (truth_eval.json in the take).
 #include <unistd.h>
 
-#include <chrono>
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
-#include <ctime>
-#include <filesystem>
 #include <fstream>
-#include <sstream>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include <opencv2/core/utils/logger.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
 #include "cli_support.h"
 #include "command.h"
-#include "mocap/firmware/box.h"
+#include "mocap/firmware/box_models.h"
 #include "mocap/firmware/config.h"
-#include "mocap/firmware/take_pipeline.h"
-#include "mocap/firmware/take_writer.h"
+#include "mocap/firmware/take_files.h"
+#include "mocap/firmware/take_naming.h"
+#include "mocap/firmware/take_recorder.h"
+#include "mocap/firmware/tracker_joints_source.h"
+#include "mocap/platform/clock.h"
 #include "mocap/platform/video_file_camera.h"
+#include "truth_csv.h"
+
+#ifndef MOCAP_VERSION
+#define MOCAP_VERSION "unknown"
+#endif
 
 namespace mocap::cli {
 namespace {
 
 struct ProcessArgs {
-  std::string video, out, truth, config;
+  std::string video, out, truth, config, background;
   bool no_video = false;
-};
-
-// 2D joints per frame from a `mocap render --truth` CSV (a stand-in for the tracker).
-class CsvTruthSource final : public firmware::JointsSource {
- public:
-  static Result<CsvTruthSource> load(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) return Error{path + ": cannot read the truth CSV"};
-    std::string line;
-    if (!std::getline(in, line)) return Error{path + ": empty truth CSV"};
-    CsvTruthSource s;
-    // Columns: frame,sequence,time_s,repeated, then <joint>_u,<joint>_v,<joint>_visible.
-    std::vector<std::string> names;
-    std::stringstream header(line);
-    for (std::string cell; std::getline(header, cell, ',');) names.push_back(cell);
-    for (int j = 0; j < kJointCount; ++j) {
-      const std::string u = std::string(joint_name(static_cast<Joint>(j))) + "_u";
-      for (std::size_t c = 0; c < names.size(); ++c)
-        if (names[c] == u) s.column_[static_cast<std::size_t>(j)] = static_cast<int>(c);
-    }
-    if (s.column_[0] < 0)
-      return Error{path + ": no head_u column: not a `mocap render --truth` CSV"};
-    s.body_ = s.column_[static_cast<std::size_t>(index(Joint::left_hip))] >= 0 ? BodyKind::full
-                                                                               : BodyKind::upper;
-    int row = 1;
-    while (std::getline(in, line)) {
-      ++row;
-      std::vector<double> v;
-      std::stringstream cells(line);
-      for (std::string cell; std::getline(cells, cell, ',');)
-        v.push_back(std::strtod(cell.c_str(), nullptr));
-      Frame f;
-      for (int j = 0; j < joint_count(s.body_); ++j) {
-        const int c = s.column_[static_cast<std::size_t>(j)];
-        if (c < 0 || c + 2 >= static_cast<int>(v.size()))
-          return Error{path + ": line " + std::to_string(row) + ": too few columns"};
-        f.joints[static_cast<std::size_t>(j)] =
-            Eigen::Vector2f(static_cast<float>(v[static_cast<std::size_t>(c)]),
-                            static_cast<float>(v[static_cast<std::size_t>(c) + 1]));
-        f.confidence[static_cast<std::size_t>(j)] =
-            v[static_cast<std::size_t>(c) + 2] > 0.5 ? 1.0f : 0.5f;
-      }
-      s.frames_.push_back(f);
-    }
-    return s;
-  }
-
-  void locate(const platform::FrameView& frame, firmware::TrackedFrame& out) override {
-    out.evidence.clear();
-    out.found = frame.sequence >= 0 && frame.sequence < static_cast<std::int64_t>(frames_.size());
-    if (!out.found) return;
-    const Frame& f = frames_[static_cast<std::size_t>(frame.sequence)];
-    out.joints = f.joints;
-    out.confidence = f.confidence;
-  }
-  const char* name() const override { return "truth CSV (stand-in until the tracker lands)"; }
-  BodyKind body() const { return body_; }
-  std::size_t frames() const { return frames_.size(); }
-
- private:
-  struct Frame {
-    Joints2 joints{};
-    std::array<float, kJointCount> confidence{};
-  };
-  std::array<int, kJointCount> column_ = [] {
-    std::array<int, kJointCount> c{};
-    c.fill(-1);
-    return c;
-  }();
-  BodyKind body_ = BodyKind::upper;
-  std::vector<Frame> frames_;
 };
 
 void progress(long done, long total) {
@@ -113,133 +53,130 @@ void progress(long done, long total) {
   std::fflush(stderr);
 }
 
+platform::FrameView bgr_view(const cv::Mat& image) {
+  platform::FrameView v;
+  v.format = platform::PixelFormat::bgr24;
+  v.width = image.cols;
+  v.height = image.rows;
+  v.planes[0] = image.data;
+  v.strides[0] = static_cast<int>(image.step[0]);
+  return v;
+}
+
+// The empty hall for the tracker's background: the --background picture, or else the per-pixel
+// median of frames spread over the video (a dancer who moves about leaves the hall behind).
+Result<cv::Mat> background(const ProcessArgs& a, const platform::VideoFileInfo& info) {
+  if (!a.background.empty()) {
+    cv::Mat image = cv::imread(a.background, cv::IMREAD_COLOR);
+    if (image.empty()) return Error{a.background + ": cannot read the background picture"};
+    if (image.cols != info.width || image.rows != info.height)
+      return Error{a.background + ": the background is " + std::to_string(image.cols) + "x" +
+                   std::to_string(image.rows) + ", the video " + std::to_string(info.width) +
+                   "x" + std::to_string(info.height)};
+    return image;
+  }
+  cv::VideoCapture capture(a.video);
+  constexpr long kSamples = 31;
+  const long step = std::max(1L, info.frames / kSamples);
+  std::vector<cv::Mat> samples;
+  cv::Mat frame;
+  for (long f = 0; capture.read(frame) && !frame.empty(); ++f)
+    if (f % step == 0 && static_cast<long>(samples.size()) < kSamples) samples.push_back(frame.clone());
+  if (samples.empty()) return Error{a.video + ": no frame to learn the background from"};
+  cv::Mat median(samples[0].size(), samples[0].type());
+  std::vector<std::uint8_t> values(samples.size());
+  const std::size_t bytes = median.total() * median.elemSize();
+  for (std::size_t i = 0; i < bytes; ++i) {
+    for (std::size_t s = 0; s < samples.size(); ++s) values[s] = samples[s].data[i];
+    std::nth_element(values.begin(), values.begin() + static_cast<long>(values.size() / 2),
+                     values.end());
+    median.data[i] = values[values.size() / 2];
+  }
+  return median;
+}
+
 int run_process(const ProcessArgs& a) {
+  // OpenCV's backends log every one they try on a file they cannot read; our error says it once.
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   firmware::BoxConfig config;
   if (!a.config.empty()) {
     auto c = firmware::load_config(a.config);
     if (!c) return fail(c.error());
     config = *c;
   }
-  if (a.truth.empty())
-    return fail(
-        "no tracker in this build yet (it comes with the tracking issue): give --truth CSV "
-        "(from `mocap render --truth`) to run the pipeline on a rendered video");
-  auto source = CsvTruthSource::load(a.truth);
-  if (!source) return fail(source.error());
+  std::optional<TruthFrames> truth;
+  if (!a.truth.empty()) {
+    auto t = load_truth_csv(a.truth);
+    if (!t) return fail(t.error());
+    truth = std::move(*t);
+  }
   auto camera = platform::open_video_file(a.video);
   if (!camera) return fail(camera.error());
   const platform::VideoFileInfo info = (*camera)->info();
-
-  config.body = source->body();
   config.camera.width = info.width;
   config.camera.height = info.height;
   config.camera.fps = static_cast<int>(std::lround(info.fps));
   if (a.no_video) config.take.review_video = false;
 
-  firmware::PipelineOptions po;
-  po.body = config.body;
-  po.fps = info.fps;
-  po.lag = config.decoder.lag;
-  po.cost = config.decoder.cost;
-  po.noise_px = config.decoder.noise_px;
-  po.calibrate = config.calibration.enabled;
-  po.calibration_s = config.calibration.seconds;
-  po.dancer_height_m = config.dancer_height_m;
-  po.default_metres_per_pixel = config.metres_per_pixel;
-  po.width = info.width;
-  po.height = info.height;
-  firmware::TakePipeline pipeline(po);
+  auto models = firmware::load_box_models(config);
+  if (!models) return fail(models.error());
+  auto source = firmware::TrackerJointsSource::create(config, *(*models)->skin);
+  if (!source) return fail(source.error());
+  auto hall = background(a, info);
+  if (!hall) return fail(hall.error());
+  if (auto s = (*source)->learn_background(bgr_view(*hall)); !s) return fail(s.error());
+
   firmware::WriterOptions wo;
   wo.width = info.width;
   wo.height = info.height;
   wo.lockstep = true;  // offline: waiting for the disk is fine, losing rows is not
-  wo.video_slots = config.take.review_video ? 4 : 0;
+  wo.video_slots = config.take.review_video ? 6 + (*source)->delay() : 0;
   firmware::TakeWriter writer(wo);
+  firmware::TakeRecorder recorder(config, (*models)->unary_costs, (*source)->delay(), writer);
 
-  const auto now_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
-                          std::chrono::system_clock::now().time_since_epoch())
-                          .count();
-  const std::string dir = a.out + "/" + firmware::take_folder_name(now_ms);
-  firmware::TakeStart start;
-  start.dir = dir;
-  start.body = config.body;
-  start.fps = info.fps;
-  start.review_video = config.take.review_video;
-  start.doc = {{"software_version", "mocap process"},
-               {"start_time", firmware::take_folder_name(now_ms).substr(5)},
-               {"source_video", a.video},
-               {"frame_rate", info.fps},
-               {"resolution", {info.width, info.height}},
-               {"camera", (*camera)->name()},
-               {"joints_source", source->name()},
-               {"body", std::string(body_name(config.body))},
-               {"units",
-                {{"joints2d", "px, u right, v down"},
-                 {"joints3d", "m, x right, y up, z toward the camera"}}},
-               {"config", firmware::config_to_json(config)},
-               {"calibration", {{"calibrated", false}, {"pending", true}}}};
-  writer.open(std::move(start));
-  pipeline.begin_take();
-
-  std::vector<firmware::Pose3Row> rows(static_cast<std::size_t>(pipeline.max_rows_per_push()));
-  std::vector<double> times;
-  bool calibration_sent = false;
-  auto emit = [&](int n) {
-    for (int i = 0; i < n; ++i) {
-      const auto& r = rows[static_cast<std::size_t>(i)];
-      writer.push_joints3d(r.frame, times[static_cast<std::size_t>(r.frame)], r.joints_m,
-                           r.confidence);
-    }
-    if (!calibration_sent && pipeline.calibration_decided()) {
-      calibration_sent = true;
-      const auto& c = pipeline.calibration();
-      nlohmann::json j = {{"calibrated", c.calibrated},
-                          {"pose_frames", c.pose_frames},
-                          {"window_frames", c.window_frames},
-                          {"metres_per_pixel", pipeline.metres_per_pixel()}};
-      if (c.calibrated) {
-        for (int l = 0; l < link_count(config.body); ++l)
-          j["link_lengths_m"][link_name(l)] =
-              c.lengths.px[static_cast<std::size_t>(l)] * pipeline.metres_per_pixel();
-      }
-      writer.set_calibration(std::move(j));
-    }
-  };
+  firmware::TakeInfo take;
+  take.software_version = std::string("mocap process ") + MOCAP_VERSION;
+  take.start_unix_ms = firmware::unix_now_ms();
+  take.frame_rate = info.fps;
+  take.camera = (*camera)->name();
+  take.joints_source = (*source)->name();
+  take.pose_prior = (*models)->prior_path;
+  nlohmann::json doc = firmware::take_start_doc(config, take);
+  doc["source_video"] = a.video;
+  const std::string dir = firmware::unique_take_dir(a.out, take.start_unix_ms);
+  recorder.begin(dir, std::move(doc));
 
   firmware::TrackedFrame tracked;
   platform::FrameView frame;
-  std::int64_t k = 0;
-  double last_flush = 0;
-  const long total = info.frames > 0 ? info.frames : static_cast<long>(source->frames());
+  const long total = info.frames;
   while ((*camera)->next_frame(frame, 0) == platform::FrameWait::frame) {
-    source->locate(frame, tracked);
-    const double t = static_cast<double>(frame.timestamp_ns) * 1e-9;
-    times.push_back(t);
-    writer.push_joints2d(k, t, tracked.joints, tracked.confidence);
-    emit(pipeline.push(tracked, rows));
-    if (config.take.review_video) writer.push_video(frame, tracked.joints, tracked.found, t, false);
+    const std::int64_t k = recorder.add_frame(frame, platform::seconds(frame.timestamp_ns), false);
+    if ((*source)->locate(frame, tracked)) recorder.add_joints(tracked);
     (*camera)->release(frame);
-    if (t - last_flush >= config.take.flush_interval_s) {
-      writer.flush();
-      last_flush = t;
-    }
-    if (++k % 10 == 0) progress(static_cast<long>(k), total);
+    if ((k + 1) % 10 == 0) progress(static_cast<long>(k + 1), total);
     if (writer.disk_failed()) break;
   }
-  int n = 0;
-  do {
-    n = pipeline.finish(rows);
-    emit(n);
-  } while (n == static_cast<int>(rows.size()));
-  progress(static_cast<long>(k), total);
-  if (::isatty(STDERR_FILENO)) std::fputc('\n', stderr);
+  const long frames = static_cast<long>(recorder.frames());
   const std::string video_error = (*camera)->at_end() ? "" : (*camera)->error();
-  writer.close({{"stop_reason", video_error.empty() ? "end_of_video" : "video_error"},
-                {"dropped_frames", 0}});
+  recorder.finish(source->get(), {{"stop_reason", video_error.empty() ? "end_of_video" : "video_error"},
+                             {"dropped_frames", 0},
+                             {"frames_seen", frames}});
+  progress(frames, std::max(total, frames));
+  if (::isatty(STDERR_FILENO)) std::fputc('\n', stderr);
   writer.wait_idle();
   if (writer.disk_failed()) return fail(dir + ": " + writer.disk_error());
   if (!writer.last_close_error().empty()) return fail(writer.last_close_error());
+  if (frames == 0) return fail(a.video + ": no frame could be decoded");
   if (!video_error.empty()) return fail(video_error + " (the frames before it are in " + dir + ")");
+  if (truth) {
+    auto score = compare_joints2d(dir + "/" + firmware::kJoints2dCsv, *truth, config.body);
+    if (!score) return fail(score.error());
+    (*score)["truth"] = a.truth;
+    std::ofstream(dir + "/truth_eval.json") << score->dump(2) << "\n";
+    std::fprintf(stderr, "mocap process: 2D joints against %s: %.1f px mean, %.1f px p95 (%ld frames)\n",
+                 a.truth.c_str(), (*score)["error_px_mean"].get<double>(),
+                 (*score)["error_px_p95"].get<double>(), (*score)["frames"].get<long>());
+  }
   std::printf("%s\n", dir.c_str());
   return 0;
 }
@@ -250,14 +187,17 @@ Command add_process_command(CLI::App& app) {
   auto a = std::make_shared<ProcessArgs>();
   CLI::App* process = app.add_subcommand(
       "process",
-      "Run the box's pipeline on a recorded video and write a take (take.json, CSVs, BVH)");
+      "Run the box's pipeline (tracker, decoder) on a recorded video and write a take "
+      "(take.json, CSVs, BVH)");
   process->add_option("video", a->video, "Video file (any format OpenCV reads)")->required();
   process->add_option("--out", a->out, "Folder to write the take folder into")->required();
+  process->add_option("--background", a->background,
+                      "Picture of the empty hall (e.g. `mocap render --empty-hall`); default: "
+                      "the per-pixel median of frames across the video");
   process->add_option("--truth", a->truth,
-                      "2D joints per frame from `mocap render --truth` (a stand-in until the "
-                      "tracker lands)");
+                      "True 2D joints per frame (`mocap render --truth`): writes truth_eval.json");
   process->add_option("--config", a->config,
-                      "Box config file (decoder, calibration, take options)");
+                      "Box config file (body, decoder, calibration, take options)");
   process->add_flag("--no-video", a->no_video, "Do not write the review video");
   return {process, [a] { return run_process(*a); }};
 }
