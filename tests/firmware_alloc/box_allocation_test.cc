@@ -17,7 +17,9 @@ using nlohmann::json;
 void expect_no_allocations_after_start_up(const char* joints) {
   const auto dir = scratch_dir();
   json events = json::array();
-  click(events, 1.0, "record");  // frame 30; calibration decided at frame 60
+  // Frame 30; calibration decided at frame 60 (truth), or at 70 on the tracker, whose joints come
+  // 10 frames (the smoother's lag) after their frame; take.json is rewritten then.
+  click(events, 1.0, "record");
   click(events, 4.0, "mark");
   click(events, 9.0, "record");  // frame 270
   json s = scenario(12, events);
@@ -35,8 +37,8 @@ void expect_no_allocations_after_start_up(const char* joints) {
       counts[static_cast<std::size_t>(frame)] = eval::allocation_count();
   };
   ASSERT_EQ(run_sim_box(config, o), 0);
-  // Recording, after the calibration window (a mark at frame 120 included): frames 70..260.
-  EXPECT_EQ(counts[260] - counts[70], 0) << "allocations while recording";
+  // Recording, after the calibration (a mark at frame 120 included): frames 85..260.
+  EXPECT_EQ(counts[260] - counts[85], 0) << "allocations while recording";
   // Ready, after the take closed: frames 290..355.
   EXPECT_EQ(counts[355] - counts[290], 0) << "allocations while ready";
   // The counter does see the take's start (decoder, files): the check can fail.
