@@ -3,6 +3,12 @@ include(GoogleTest)
 set(MOCAP_FIXTURES_DIR ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
 # Real motion capture beside the checkout; tests that need it skip when it is absent.
 get_filename_component(MOCAP_SHARED_DATA_DIR ${PROJECT_SOURCE_DIR}/../shared/data ABSOLUTE)
+# Tests that start a target program through a shell prefix it with this: in a cross build, the
+# emulator that CTest itself runs the test binaries under (qemu-user; no binfmt_misc is assumed).
+list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " MOCAP_TARGET_LAUNCHER)
+if(MOCAP_TARGET_LAUNCHER)
+  string(APPEND MOCAP_TARGET_LAUNCHER " ")
+endif()
 
 function(mocap_test_suite name dir)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cc)
@@ -81,18 +87,18 @@ set_tests_properties(mocap_cli.track_eval_on_fixture PROPERTIES PASS_REGULAR_EXP
 # LEDs, takes end to end on the sim platform, running the mocapbox binary).
 mocap_test_suite(mocap_platform_device_tests platform_devices mocap_sim_camera mocap_libcamera mocap_gpiod mocap_video_file)
 mocap_test_suite(mocap_firmware_tests firmware mocap_firmware_sim)
-target_compile_definitions(mocap_firmware_tests PRIVATE MOCAP_BOX_BINARY="$<TARGET_FILE:mocapbox>"
+target_compile_definitions(mocap_firmware_tests PRIVATE MOCAP_BOX_COMMAND="${MOCAP_TARGET_LAUNCHER}$<TARGET_FILE:mocapbox>"
                            MOCAP_FIRMWARE_DIR="${PROJECT_SOURCE_DIR}/firmware")
 add_dependencies(mocap_firmware_tests mocapbox)
 mocap_test_suite(mocap_box_alloc_tests firmware_alloc mocap_firmware_sim mocap_eval)
-target_compile_definitions(mocap_box_alloc_tests PRIVATE MOCAP_BOX_BINARY="$<TARGET_FILE:mocapbox>")
+target_compile_definitions(mocap_box_alloc_tests PRIVATE MOCAP_BOX_COMMAND="${MOCAP_TARGET_LAUNCHER}$<TARGET_FILE:mocapbox>")
 
 # `mocap process` on a rendered video with its truth (the tracker's stand-in): one take written.
 add_test(NAME mocap_cli.process_render_input COMMAND mocap render --bvh ${MOCAP_FIXTURES_DIR}/cmu_05_02_excerpt.bvh
          --out ${CMAKE_BINARY_DIR}/process-test.avi --truth ${CMAKE_BINARY_DIR}/process-test.csv --frames 40 --body full)
 set_tests_properties(mocap_cli.process_render_input PROPERTIES FIXTURES_SETUP process_input)
 add_test(NAME mocap_cli.process_writes_a_take COMMAND ${CMAKE_COMMAND} -E env sh -c
-         "rm -rf '${CMAKE_BINARY_DIR}/process-out' && '$<TARGET_FILE:mocap>' process '${CMAKE_BINARY_DIR}/process-test.avi' --truth '${CMAKE_BINARY_DIR}/process-test.csv' --out '${CMAKE_BINARY_DIR}/process-out' && cat '${CMAKE_BINARY_DIR}'/process-out/take-*/take.json")
+         "rm -rf '${CMAKE_BINARY_DIR}/process-out' && ${MOCAP_TARGET_LAUNCHER}'$<TARGET_FILE:mocap>' process '${CMAKE_BINARY_DIR}/process-test.avi' --truth '${CMAKE_BINARY_DIR}/process-test.csv' --out '${CMAKE_BINARY_DIR}/process-out' && cat '${CMAKE_BINARY_DIR}'/process-out/take-*/take.json")
 set_tests_properties(mocap_cli.process_writes_a_take PROPERTIES FIXTURES_REQUIRED process_input
                      PASS_REGULAR_EXPRESSION "\"frames\": 40,.*\"frames_3d\": 40")
 add_test(NAME mocap_cli.process_without_tracker_says_so COMMAND mocap process ${CMAKE_BINARY_DIR}/process-test.avi --out ${CMAKE_BINARY_DIR}/process-out2)

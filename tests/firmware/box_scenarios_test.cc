@@ -281,7 +281,7 @@ TEST(BoxScenario, SigtermFinishesTheTakeInProgress) {
   // A scenario far longer than the test: SIGTERM arrives while the take is being recorded (2 s
   // after the box says it records, however slow the loaded host is to start it).
   const std::string command =
-      "sh -c '" + std::string(MOCAP_BOX_BINARY) + " --platform sim --scenario " +
+      "sh -c '" + std::string(MOCAP_BOX_COMMAND) + " --platform sim --scenario " +
       (dir / "scenario.json").string() + " --out " + (dir / "takes").string() + " " +
       config_arg(dir) + " >" + (dir / "out.txt").string() +
       " 2>&1 & pid=$!; i=0; while ! grep -q \"state recording\" " + (dir / "out.txt").string() +

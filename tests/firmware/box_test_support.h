@@ -71,7 +71,7 @@ struct RunResult {
 inline RunResult run_box(const std::filesystem::path& dir, const std::string& args) {
   const auto out = dir / "stdout.txt", err = dir / "stderr.txt";
   const std::string command =
-      std::string(MOCAP_BOX_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string();
+      std::string(MOCAP_BOX_COMMAND) + " " + args + " >" + out.string() + " 2>" + err.string();
   const int status = std::system(command.c_str());
   RunResult r;
   // std::system runs the shell; a child killed by a signal shows as 128 + signal.
