@@ -26,7 +26,10 @@ TEST(Calibration, RecoversLinkLengthsAndAFirstPoseFromANoisyCalibrationPose) {
   std::normal_distribution<float> noise(0.0f, 1.0f);
   std::vector<Joints2> window(30, project(dancer->calibration_pose()));
   for (auto& f : window)
-    for (auto& j : f) j += Eigen::Vector2f(noise(rng), noise(rng));
+    for (auto& j : f) {
+      const float du = noise(rng);  // drawn in order: argument order differs between compilers
+      j += Eigen::Vector2f(du, noise(rng));
+    }
   const Calibration c = calibrate(window, BodyKind::full, 1.70);
   ASSERT_TRUE(c.calibrated);
   EXPECT_EQ(c.pose_frames, 30);

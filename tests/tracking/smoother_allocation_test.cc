@@ -30,7 +30,10 @@ TEST(FixedLagSmoother, ReducesNoiseRejectsAnOutlierAndKeepsItsLag) {
   const int n = 120;
   for (int t = 0; t < n; ++t) {
     in.frame = t;
-    for (auto& j : in.joints.joints) j = truth(t) + Eigen::Vector2f(noise(rng), noise(rng));
+    for (auto& j : in.joints.joints) {
+      const float du = noise(rng);  // drawn in order: argument order differs between compilers
+      j = truth(t) + Eigen::Vector2f(du, noise(rng));
+    }
     if (t == 60) in.joints.joints[0] += Eigen::Vector2f(60, -60);  // one wild measurement
     if (t > 20) raw_err += (in.joints.joints[1] - truth(t)).norm();
     if (smoother.push(in, out)) {

@@ -23,7 +23,11 @@ class TruthJointsSource final : public JointsSource {
     const platform::SimTruth& truth = camera_.truth(frame.slot);
     for (std::size_t j = 0; j < out.joints.size(); ++j) {
       out.joints[j] = truth.joints2[j];
-      if (noisy_) out.joints[j] += Eigen::Vector2f(noise_(rng_), noise_(rng_));
+      if (noisy_) {
+        // Drawn in order (argument order is unspecified): the same take on the host and the board.
+        const float du = noise_(rng_);
+        out.joints[j] += Eigen::Vector2f(du, noise_(rng_));
+      }
       out.confidence[j] = 1.0f;
     }
     out.evidence.clear();
