@@ -20,11 +20,6 @@ endif()
 
 # Warnings apply to our targets only (through this interface library), never to third-party headers,
 # which are included as SYSTEM by their imported targets.
-# The same arithmetic on the board as on the host: GCC fuses a*b+c into one rounding on aarch64
-# (x86-64's baseline has no FMA), which moved a link's sign change at the image plane by a frame
-# under qemu (DepthSmoother test), so host measurements would not hold on the Pi exactly.
-add_compile_options(-ffp-contract=off)
-
 add_library(mocap_warnings INTERFACE)
 target_compile_options(mocap_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                        -Wno-sign-conversion -Wnon-virtual-dtor -Wold-style-cast)
