@@ -15,7 +15,7 @@ using nlohmann::json;
 
 RunResult run_mocap(const std::filesystem::path& dir, const std::string& args) {
   const auto out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const int status = std::system((std::string(MOCAP_CLI_BINARY) + " " + args + " >" +
+  const int status = std::system((std::string(MOCAP_CLI_COMMAND) + " " + args + " >" +
                                   out.string() + " 2>" + err.string())
                                      .c_str());
   RunResult r;
