@@ -61,7 +61,30 @@ mocap_fuzz_target(pose_prior SOURCES pose_prior_fuzz.cc LIBS mocap_core
 mocap_fuzz_target(skin SOURCES skin_fuzz.cc LIBS mocap_core
                   SEEDS ${seeds}/skin_samples/* MAX_LEN 16384)
 
-# Parsers still to come (issues 4 and 5) are added the same way, e.g.
-#   mocap_fuzz_target(config SOURCES config_fuzz.cc LIBS mocap_firmware SEEDS ${seeds}/config/*)
+# The box's config file (/etc/mocapbox/mocapbox.conf, mocapbox --config): parse, round trip.
+mocap_fuzz_target(config SOURCES config_fuzz.cc LIBS mocap_firmware
+                  SEEDS ${PROJECT_SOURCE_DIR}/firmware/mocapbox.conf ${seeds}/config/*
+                  DICT config.dict MAX_LEN 4096)
+
+# Scenario files (mocapbox --platform sim --scenario), with the map file they may name.
+mocap_fuzz_target(scenario SOURCES scenario_fuzz.cc LIBS mocap_firmware
+                  SEEDS ${PROJECT_SOURCE_DIR}/firmware/scenarios/*.json ${seeds}/scenario/*
+                  DICT scenario.dict MAX_LEN 4096)
+
+# Recovery at start-up: take.json and the CSVs of a cut-off take, in a scratch take folder.
+mocap_fuzz_target(recovery SOURCES recovery_fuzz.cc LIBS mocap_firmware
+                  SEEDS ${seeds}/recovery/* DICT recovery.dict MAX_LEN 16384)
+
+# The tracker fed frames of any format, size, stride and bytes.
+mocap_fuzz_target(tracker SOURCES tracker_fuzz.cc LIBS mocap_core
+                  SEEDS ${seeds}/tracker/* MAX_LEN 16384)
+target_compile_definitions(tracker_fuzz PRIVATE
+                           MOCAP_FUZZ_SKIN_MODEL="${PROJECT_SOURCE_DIR}/data/skin/default.skin")
+# Every Tracker builds its colour tables (160k colours through the skin and gold models, whatever
+# the input): with coverage hooks on every comparison that took about 1 s per input. The tables
+# depend on no input, so their loop is compiled without coverage (still with ASan and UBSan).
+set_source_files_properties(${PROJECT_SOURCE_DIR}/core/src/tracking/colour_lut.cc
+                            DIRECTORY ${PROJECT_SOURCE_DIR}/core
+                            PROPERTIES COMPILE_OPTIONS "-fno-sanitize=fuzzer-no-link")
 
 file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/fuzz-targets.tsv CONTENT "${MOCAP_FUZZ_TARGET_LINES}")
