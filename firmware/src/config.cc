@@ -135,7 +135,7 @@ Result<BoxConfig> parse_config(const std::string& text, const std::string& sourc
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for a number like 1e400
     return Error{source + ": not valid JSON: " + e.what()};
   }
   if (!j.is_object()) return Error{source + ": expected a JSON object"};
