@@ -1,14 +1,16 @@
 // Inputs that the fuzz targets (fuzz/) once found mishandled, kept in tests/fixtures/fuzz/<target>/
 // (scripts/fuzz replays them too). Each test says what went wrong and checks the clear error.
-#include <gtest/gtest.h>
-
 #include <cstdint>
 #include <fstream>
 #include <iterator>
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "mocap/core/pose_prior.h"
+#include "mocap/core/tracking/cell_masks.h"
+#include "mocap/core/tracking/tracker.h"
 
 namespace {
 
@@ -26,6 +28,33 @@ TEST(FuzzRegressions, PosePriorWithNonzeroReservedFieldIsRefusedByName) {
   const auto prior = mocap::PosePrior::parse(bytes);
   ASSERT_FALSE(prior.ok());
   EXPECT_NE(prior.error().find("reserved field is 9"), std::string::npos) << prior.error();
+}
+
+// tests/fixtures/fuzz/tracker/two_pixel_wide_frame.bin: a tracker set up for 2 x 48 frames (which
+// create() allows) has cell masks one cell wide, and dilate3x3 read the cell left of each row's
+// only cell: a heap overflow at the first row (ASan), a neighbour's value elsewhere.
+TEST(FuzzRegressions, DilateOfAOneCellWideMaskReadsOnlyItsOwnCells) {
+  // A column of three empty cells between two set bytes that are not part of the mask.
+  std::uint8_t buffer[5] = {1, 0, 0, 0, 1};
+  std::uint8_t dst[3] = {9, 9, 9}, tmp[3] = {};
+  mocap::tracking::dilate3x3(buffer + 1, dst, tmp, 1, 3);
+  EXPECT_EQ(dst[0], 0);
+  EXPECT_EQ(dst[1], 0);
+  EXPECT_EQ(dst[2], 0);
+}
+
+TEST(FuzzRegressions, TrackerTracksATwoPixelWideFrame) {
+  mocap::tracking::TrackerConfig config;
+  config.width = 2;
+  config.height = 48;
+  auto tracker = mocap::tracking::Tracker::create(config, mocap::tracking::SkinModel{});
+  ASSERT_TRUE(tracker.ok()) << tracker.error();
+  const std::vector<std::uint8_t> pixels(3 * 2 * 48, 200);
+  mocap::tracking::TrackedFrame out;
+  const auto view =
+      mocap::tracking::packed_view(mocap::tracking::PixelFormat::bgr, pixels.data(), 2, 48);
+  EXPECT_TRUE((*tracker)->track(view, out).ok());
+  EXPECT_TRUE((*tracker)->track(view, out).ok());
 }
 
 }  // namespace

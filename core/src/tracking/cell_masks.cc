@@ -57,6 +57,10 @@ void dilate3x3(const std::uint8_t* src, std::uint8_t* dst, std::uint8_t* tmp, in
   for (int y = 0; y < h; ++y) {
     const std::uint8_t* s = src + y * w;
     std::uint8_t* t = tmp + y * w;
+    if (w == 1) {  // a 2-pixel-wide frame: no neighbours across
+      t[0] = s[0];
+      continue;
+    }
     t[0] = s[0] | s[1];
     t[w - 1] = s[w - 2] | s[w - 1];
     for (int x = 1; x + 1 < w; ++x) t[x] = s[x - 1] | s[x] | s[x + 1];
