@@ -34,7 +34,13 @@ std::vector<RecoveredTake> recover_takes(const std::string& output_dir) {
       out.push_back({dir.string(), false, json_path.string() + ": not a take.json", 0});
       continue;
     }
-    if (doc.value("complete", false)) continue;
+    const auto complete = doc.find("complete");
+    if (complete != doc.end() && !complete->is_boolean()) {  // ours is true or false: not ours
+      out.push_back(
+          {dir.string(), false, json_path.string() + ": \"complete\" is not true or false", 0});
+      continue;
+    }
+    if (complete != doc.end() && complete->get<bool>()) continue;
     doc["recovered"] = true;
     if (!doc.contains("stop_reason")) doc["stop_reason"] = "power_loss";
     RecoveredTake r;

@@ -29,6 +29,12 @@ std::string unknown_key(const json& object, const std::set<std::string>& allowed
   return "";
 }
 
+// The string at `key`, or "" when it is missing or not a string (json::value would throw).
+std::string string_at(const json& object, const char* key) {
+  const auto it = object.find(key);
+  return it != object.end() && it->is_string() ? it->get<std::string>() : "";
+}
+
 Result<double> time_of(const json& item, const std::string& where) {
   if (!item.contains("t") || !item["t"].is_number() || item["t"].get<double>() < 0)
     return Error{where + ".t: must be a time in seconds >= 0"};
@@ -98,14 +104,14 @@ Result<Scenario> parse_scenario(const std::string& text, const std::string& path
     if (!t) return Error{t.error()};
     ScenarioEvent ev;
     ev.t = *t;
-    const std::string button = e.value("button", "");
+    const std::string button = string_at(e, "button");
     if (button == "record")
       ev.button = platform::Button::record;
     else if (button == "mark")
       ev.button = platform::Button::mark;
     else
       return Error{where + ".button: must be \"record\" or \"mark\""};
-    const std::string action = e.value("action", "");
+    const std::string action = string_at(e, "action");
     if (action != "press" && action != "release")
       return Error{where + ".action: must be \"press\" or \"release\""};
     ev.press = action == "press";
@@ -121,7 +127,7 @@ Result<Scenario> parse_scenario(const std::string& text, const std::string& path
     if (!t) return Error{t.error()};
     ScenarioFault fault;
     fault.t = *t;
-    const std::string kind = f.value("kind", "");
+    const std::string kind = string_at(f, "kind");
     std::set<std::string> allowed{"t", "kind"};
     if (kind == "camera_stall") {
       fault.kind = FaultKind::camera_stall;
