@@ -54,7 +54,7 @@ constexpr std::array<Node, 24> kNodes{{
 // The rest pose (T-pose, facing +z) from the link lengths.
 Joints3 rest_pose(const LinkLengthsM& l) {
   Joints3 p{};
-  auto set = [&p](Joint j, Joint from, Eigen::Vector3f d, double length) {
+  auto set = [&p](Joint j, Joint from, const Eigen::Vector3f& d, double length) {
     p[static_cast<std::size_t>(index(j))] =
         p[static_cast<std::size_t>(index(from))] + d * static_cast<float>(length);
   };
@@ -157,7 +157,7 @@ std::string take_bvh_header(BodyKind body, const LinkLengthsM& lengths_m, long f
   return s;
 }
 
-void append_take_bvh_frame(std::string& s, BodyKind body, const LinkLengthsM& lengths_m,
+void append_take_bvh_frame(std::string& out, BodyKind body, const LinkLengthsM& lengths_m,
                            const Joints3& frame) {
   const Joints3 rest = rest_pose(lengths_m);
   std::array<Eigen::Matrix3d, kNodes.size()> world{};
@@ -184,12 +184,12 @@ void append_take_bvh_frame(std::string& s, BodyKind body, const LinkLengthsM& le
     const Eigen::Vector3d zxy = Eigen::Vector3d(a, b, c) * (180.0 / M_PI);
     if (first) {
       const Eigen::Vector3d root = pos(frame, n.at);
-      append(s, "%.6f %.6f %.6f", root.x(), root.y(), root.z());
+      append(out, "%.6f %.6f %.6f", root.x(), root.y(), root.z());
       first = false;
     }
-    append(s, " %.6f %.6f %.6f", zxy.x(), zxy.y(), zxy.z());
+    append(out, " %.6f %.6f %.6f", zxy.x(), zxy.y(), zxy.z());
   }
-  s += "\n";
+  out += "\n";
 }
 
 std::string take_bvh_text(BodyKind body, const LinkLengthsM& lengths_m,

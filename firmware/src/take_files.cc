@@ -23,6 +23,8 @@ std::string header(BodyKind body, const char* axes) {
 template <typename... Args>
 bool append(std::span<char> buf, std::size_t& used, const char* format, Args... args) {
   if (used >= buf.size()) return false;
+  // Every caller in this file passes a literal format, so the format is not data.
+  // NOLINTNEXTLINE(clang-diagnostic-format-security)
   const int n = std::snprintf(buf.data() + used, buf.size() - used, format, args...);
   if (n < 0 || static_cast<std::size_t>(n) >= buf.size() - used) return false;
   used += static_cast<std::size_t>(n);

@@ -10,8 +10,8 @@ namespace {
 
 class OpenCvVideoCamera final : public VideoFileCamera {
  public:
-  OpenCvVideoCamera(std::string path, cv::VideoCapture capture, VideoFileInfo info)
-      : path_(std::move(path)), capture_(std::move(capture)), info_(info) {
+  OpenCvVideoCamera(std::string path, const cv::VideoCapture& capture, VideoFileInfo info)
+      : path_(std::move(path)), capture_(capture), info_(info) {
     for (auto& image : slots_) image.create(info_.height, info_.width, CV_8UC3);
   }
 
@@ -92,8 +92,7 @@ Result<std::unique_ptr<VideoFileCamera>> open_video_file(const std::string& path
   info.frames = static_cast<long>(capture.get(cv::CAP_PROP_FRAME_COUNT));
   if (info.width <= 0 || info.height <= 0) return Error{path + ": no frame size in the file"};
   if (!(info.fps > 0) || info.fps > 1000) return Error{path + ": no usable frame rate in the file"};
-  return std::unique_ptr<VideoFileCamera>(
-      std::make_unique<OpenCvVideoCamera>(path, std::move(capture), info));
+  return std::unique_ptr<VideoFileCamera>(std::make_unique<OpenCvVideoCamera>(path, capture, info));
 }
 
 }  // namespace mocap::platform

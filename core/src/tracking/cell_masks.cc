@@ -101,7 +101,7 @@ void CellClassifier::run(const ImageView& view, Reader read, CellMasks& out) {
   for (int y = 0; y < height_; ++y) {
     for (int x = 0; x < width_; ++x) {
       const Cell c = read(x, y);
-      const std::size_t i = static_cast<std::size_t>(y * width_ + x);
+      const auto i = static_cast<std::size_t>(y * width_ + x);
       std::uint16_t* bg = &background_[3 * i];
       const int c0 = c.c0 << 4, c1 = c.c1 << 4, c2 = c.c2 << 4;
       bool fg = true;
