@@ -69,7 +69,7 @@ void Box::request_stop() { g_stop_requested.store(true); }
 
 Box::Box(const BoxConfig& config, BoxDevices devices, BoxHooks hooks)
     : config_(config),
-      devices_(devices),
+      devices_(std::move(devices)),
       hooks_(std::move(hooks)),
       machine_(platform::to_ns(config.gpio.hold_to_shutdown_s)),
       debouncers_{platform::Debouncer(platform::to_ns(config.gpio.debounce_ms * 1e-3)),

@@ -23,7 +23,7 @@ bool SimDisk::take(std::size_t n) {
   return true;
 }
 
-AtomicFile::AtomicFile(std::string dir, std::string name, SimDisk* sim_disk)
+AtomicFile::AtomicFile(std::string dir, const std::string& name, SimDisk* sim_disk)
     : dir_(std::move(dir)), path_(dir_ + "/" + name), tmp_(path_ + ".tmp"), sim_disk_(sim_disk) {
   fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) error_ = tmp_ + ": " + std::strerror(errno);

@@ -10,7 +10,7 @@ namespace {
 
 class OpenCvVideoCamera final : public VideoFileCamera {
  public:
-  OpenCvVideoCamera(std::string path, const cv::VideoCapture& capture, VideoFileInfo info)
+  OpenCvVideoCamera(std::string path, const cv::VideoCapture& capture, const VideoFileInfo& info)
       : path_(std::move(path)), capture_(capture), info_(info) {
     for (auto& image : slots_) image.create(info_.height, info_.width, CV_8UC3);
   }

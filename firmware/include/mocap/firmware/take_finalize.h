@@ -28,7 +28,7 @@ inline constexpr std::size_t kReserveBytes = 1 << 20;
 // when given. The first error is kept; commit() then removes the temporary and reports it.
 class AtomicFile {
  public:
-  AtomicFile(std::string dir, std::string name, SimDisk* sim_disk);
+  AtomicFile(std::string dir, const std::string& name, SimDisk* sim_disk);
   ~AtomicFile();  // without commit(): the temporary is removed
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
