@@ -82,6 +82,9 @@ int run_board(const mocap::firmware::BoxConfig& config) {
 
 }  // namespace
 
+// What throws out of here is a bug, not an input error (those are Results): std::terminate's
+// message and a non-zero exit are the right end for it.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
   CLI::App app{"mocapbox: the motion-capture box"};
   std::string config_path;

@@ -25,11 +25,11 @@ std::string data_file_path(const std::string& configured, const std::string& rel
   // Installed: <prefix>/bin/mocapbox next to <prefix>/share/mocapbox/ (whatever the prefix).
   std::error_code ec;
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  const std::string installed = (ec ? std::filesystem::path(MOCAP_INSTALL_DATA_DIR)
-                                    : exe.parent_path().parent_path() / "share" / "mocapbox")
-                                    .string() +
-                                "/" + relative;
-  const std::string source = std::string(MOCAP_SOURCE_DATA_DIR) + "/" + relative;
+  std::string installed = (ec ? std::filesystem::path(MOCAP_INSTALL_DATA_DIR)
+                              : exe.parent_path().parent_path() / "share" / "mocapbox")
+                              .string() +
+                          "/" + relative;
+  std::string source = std::string(MOCAP_SOURCE_DATA_DIR) + "/" + relative;
   if (!std::filesystem::exists(installed, ec) && std::filesystem::exists(source, ec)) return source;
   return installed;
 }

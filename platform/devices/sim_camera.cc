@@ -1,6 +1,7 @@
 // The simulated camera (see sim_camera.h).
 #include "mocap/platform/sim_camera.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "mocap/sim/pose_source.h"
@@ -88,10 +89,12 @@ std::int64_t SimCamera::frame_time_ns(std::int64_t sequence) const {
 
 bool SimCamera::skipped(std::int64_t sequence) const {
   const std::int64_t t_ns = frame_time_ns(sequence);
-  for (const auto& s : faults_.stalls)
-    if (t_ns >= s.t_ns && t_ns < s.t_ns + s.duration_ns) return true;
+  if (std::ranges::any_of(faults_.stalls, [&](const auto& s) {
+        return t_ns >= s.t_ns && t_ns < s.t_ns + s.duration_ns;
+      }))
+    return true;
   for (const auto& d : faults_.drops) {
-    const std::int64_t first =
+    const auto first =
         static_cast<std::int64_t>(std::ceil(static_cast<double>(d.t_ns) * 1e-9 * fps_ - 1e-6));
     if (sequence >= first && sequence < first + d.count) return true;
   }

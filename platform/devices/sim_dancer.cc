@@ -141,7 +141,7 @@ Joints3 SimDancer::pose_at(std::int64_t t_ns) const {
   const double ct = clip_time(t_ns, since, in_hold);
   if (in_hold) return t_pose_;
   // The clip loops, so that an hour-long run has a dancer all along.
-  const double n = static_cast<double>(frames_.size());
+  const auto n = static_cast<double>(frames_.size());
   const double x = std::fmod(std::max(ct, 0.0) * options_.fps, n);
   const auto i = static_cast<std::size_t>(x);
   const std::size_t k = (i + 1) % frames_.size();

@@ -5,6 +5,9 @@
 
 #include "command.h"
 
+// What throws out of here is a bug, not an input error (those are Results): std::terminate's
+// message and a non-zero exit are the right end for it.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
   CLI::App app{"mocap: host tools of the mocapbox motion-capture box"};
   app.require_subcommand(1);

@@ -22,7 +22,8 @@ bool inside(const std::array<Eigen::Vector2f, 4>& q, const Eigen::Vector2f& p) {
   // Convex quad, either winding: p is on the same side of all four edges.
   int pos = 0, neg = 0;
   for (int i = 0; i < 4; ++i) {
-    const Eigen::Vector2f a = q[static_cast<std::size_t>(i)], b = q[static_cast<std::size_t>((i + 1) % 4)];
+    const Eigen::Vector2f& a = q[static_cast<std::size_t>(i)];
+    const Eigen::Vector2f& b = q[static_cast<std::size_t>((i + 1) % 4)];
     const float c = (b - a).x() * (p - a).y() - (b - a).y() * (p - a).x();
     (c >= 0 ? pos : neg)++;
   }
@@ -204,7 +205,7 @@ void PartTracker::match_skin(const BlobLabeller& skin) {
       if (p == index(Part::belt) || !has_seen_[k]) continue;
       const float d = mahalanobis2(c - pc[k], shape(parts_[k]) * 1.5f + 0.25f * motion);
       // Only a piece: the part with it must stay about its usual size.
-      const float area = static_cast<float>(4 * (seen_[k].n + skin.blob(b).moments.n));
+      const auto area = static_cast<float>(4 * (seen_[k].n + skin.blob(b).moments.n));
       if (parts_[k].area_ref > 0 && area > 1.4f * parts_[k].area_ref) continue;
       if (d < bd) bd = d, pick = p;
     }
@@ -236,7 +237,7 @@ void PartTracker::find_lost_skin(const BlobLabeller& skin, const std::array<bool
   };
   const auto plausible = [&](Part p, int b) {
     const PartState& s = parts_[static_cast<std::size_t>(index(p))];
-    const float area = static_cast<float>(4 * skin.blob(b).moments.n);
+    const auto area = static_cast<float>(4 * skin.blob(b).moments.n);
     if (s.status == PartStatus::lost || s.area_ref <= 0) return true;
     return area > 0.5f * s.area_ref && area < 1.8f * s.area_ref;
   };

@@ -96,7 +96,7 @@ Joints3 make_tpose(const LinkLengths& lengths, const Eigen::Vector3f& neck, bool
 
 Joints3 make_tpose(const Joints3& reference) {
   const bool legs = has_legs(reference);
-  const Eigen::Vector3f neck = reference[index(Joint::neck)];
+  const Eigen::Vector3f& neck = reference[index(Joint::neck)];
   Joints3 t = make_tpose(lengths_of(reference), neck, legs);
   if (!legs) return t;
   const auto lowest = [](const Joints3& p) {

@@ -116,8 +116,8 @@ SimulatedCamera::SimulatedCamera(const CameraOptions& options, const PoseSource&
 
 cv::Mat SimulatedCamera::allocate_frame() const {
   if (options_.format == PixelFormat::yuv420)
-    return cv::Mat(options_.height * 3 / 2, options_.width, CV_8UC1, cv::Scalar(0));
-  return cv::Mat(options_.height, options_.width, CV_8UC3, cv::Scalar::all(0));
+    return {options_.height * 3 / 2, options_.width, CV_8UC1, cv::Scalar(0)};
+  return {options_.height, options_.width, CV_8UC3, cv::Scalar::all(0)};
 }
 
 FrameTruth SimulatedCamera::allocate_truth() const {

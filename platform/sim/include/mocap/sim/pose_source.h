@@ -2,6 +2,7 @@
 #pragma once
 
 #include <functional>
+#include <utility>
 #include <vector>
 
 #include "mocap/core/body_model.h"
@@ -39,7 +40,7 @@ class ClipPoses final : public PoseSource {
 // One pose for ever (a calibration pose, a test pose).
 class StillPose final : public PoseSource {
  public:
-  StillPose(const Joints3& pose, double duration_s) : pose_(pose), duration_(duration_s) {}
+  StillPose(Joints3 pose, double duration_s) : pose_(std::move(pose)), duration_(duration_s) {}
   [[nodiscard]] Joints3 pose_at(double) const override { return pose_; }
   [[nodiscard]] double duration_s() const override { return duration_; }
 

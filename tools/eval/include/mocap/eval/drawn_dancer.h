@@ -23,9 +23,9 @@ struct DancerLook {
 
 // A rehearsal-hall-like background: a wall with a gradient and panels, and a wooden floor.
 void draw_background(cv::Mat& bgr, std::uint64_t seed);
-// Paints the dancer over `bgr` (which holds the background). `pose`: the full body's joints in
+// Paints the dancer over `img` (BGR; it holds the background). `p`: the full body's joints in
 // the camera frame, px (x right, y up, z toward the camera; seen at (x, -y)).
-void draw_dancer(cv::Mat& bgr, const Joints3& pose, const DancerLook& look);
+void draw_dancer(cv::Mat& img, const Joints3& p, const DancerLook& look);
 // Background + dancer + noise (noise drawn from look.seed and `frame`).
 void draw_frame(cv::Mat& bgr, const cv::Mat& background, const Joints3& pose,
                 const DancerLook& look, int frame);
