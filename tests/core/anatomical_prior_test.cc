@@ -20,12 +20,12 @@ float term(const Joints3& pose, AnatomyTerm t, BodyKind body = BodyKind::full) {
 float deg(float d) { return d * std::numbers::pi_v<float> / 180; }
 
 TEST(AnatomicalPrior, StandingAndTPoseCostNothing) {
-  for (const Joints3& pose : {test::standing_pose(), test::t_pose()})
+  for (const Joints3& pose : {test::standing_person(), test::t_pose()})
     for (float c : anatomy_terms(pose, BodyKind::full, test::kTestHeightPx)) EXPECT_EQ(c, 0.0f);
 }
 
 TEST(AnatomicalPrior, KneeBentForwardIsForbiddenBackwardAllowed) {
-  const Joints3 base = test::standing_pose();
+  const Joints3 base = test::standing_person();
   const Joints3 forward = test::with(base, Joint::left_ankle, Joint::left_knee, {0, -50, 84});
   const Joints3 backward = test::with(base, Joint::left_ankle, Joint::left_knee, {0, -50, -84});
   EXPECT_GT(term(forward, AnatomyTerm::knee_forward), 5.0f);
@@ -45,7 +45,7 @@ TEST(AnatomicalPrior, KneeBentForwardIsForbiddenBackwardAllowed) {
 }
 
 TEST(AnatomicalPrior, ElbowBentBackwardIsForbiddenForwardAndInwardAllowed) {
-  const Joints3 base = test::standing_pose();
+  const Joints3 base = test::standing_person();
   const auto wrist = [&](const Vector3f& d) {
     return term(test::with(base, Joint::left_wrist, Joint::left_elbow, d),
                 AnatomyTerm::elbow_backward);
@@ -57,7 +57,7 @@ TEST(AnatomicalPrior, ElbowBentBackwardIsForbiddenForwardAndInwardAllowed) {
 }
 
 TEST(AnatomicalPrior, HeadBehindTheBackIsForbidden) {
-  const Joints3 base = test::standing_pose();
+  const Joints3 base = test::standing_person();
   EXPECT_GT(term(test::with(base, Joint::head, Joint::neck, {0, -25, -68}), AnatomyTerm::head_tilt),
             10.0f);
   // 30 deg of nodding is inside the normal cervical range.
@@ -68,7 +68,7 @@ TEST(AnatomicalPrior, HeadBehindTheBackIsForbidden) {
 }
 
 TEST(AnatomicalPrior, TrunkLeaningFarBackIsCostlyForwardIsFree) {
-  const Joints3 base = test::standing_pose();
+  const Joints3 base = test::standing_person();
   // A rotation about +x takes up (0, 1, 0) to (0, cos, sin): a negative angle tips the head
   // toward -z, behind a person who faces +z.
   const Joints3 back = test::rotated(base, AngleAxisf(deg(-70), Vector3f::UnitX()));
@@ -81,7 +81,7 @@ TEST(AnatomicalPrior, TrunkLeaningFarBackIsCostlyForwardIsFree) {
 }
 
 TEST(AnatomicalPrior, ForearmThroughTheTorsoIsForbidden) {
-  const Joints3 base = test::standing_pose();
+  const Joints3 base = test::standing_person();
   // Elbow at the side, forearm pointing into the trunk's centre line.
   const Joints3 through = test::with(base, Joint::left_wrist, Joint::left_elbow, {-58, 0, 0});
   EXPECT_GT(term(through, AnatomyTerm::collision), 5.0f);
@@ -95,7 +95,7 @@ TEST(AnatomicalPrior, ForearmThroughTheTorsoIsForbidden) {
 }
 
 TEST(AnatomicalPrior, ShanksThroughEachOtherAreForbidden) {
-  Joints3 crossed = test::standing_pose();
+  Joints3 crossed = test::standing_person();
   crossed = test::with(crossed, Joint::left_ankle, Joint::left_knee, {-78, -60, 0});
   crossed = test::with(crossed, Joint::right_ankle, Joint::right_knee, {78, -60, 0});
   EXPECT_GT(term(crossed, AnatomyTerm::collision), 5.0f);
@@ -103,7 +103,7 @@ TEST(AnatomicalPrior, ShanksThroughEachOtherAreForbidden) {
 }
 
 TEST(AnatomicalPrior, FacingAwayFromTheCameraIsCostly) {
-  const Joints3 base = test::standing_pose();
+  const Joints3 base = test::standing_person();
   EXPECT_GT(term(test::rotated(base, AngleAxisf(deg(180), Vector3f::UnitY())), AnatomyTerm::facing),
             3.0f);
   EXPECT_EQ(term(test::rotated(base, AngleAxisf(deg(60), Vector3f::UnitY())), AnatomyTerm::facing),
@@ -111,7 +111,7 @@ TEST(AnatomicalPrior, FacingAwayFromTheCameraIsCostly) {
 }
 
 TEST(AnatomicalPrior, CostIsTheWeightedSum) {
-  const Joints3 pose = test::with(test::standing_pose(), Joint::left_wrist, Joint::left_elbow,
+  const Joints3 pose = test::with(test::standing_person(), Joint::left_wrist, Joint::left_elbow,
                                   {0, 0, -58});
   FrameGeometry g;
   g.height_px = test::kTestHeightPx;
@@ -134,7 +134,7 @@ TEST(AnatomicalPrior, FactoredTablesGiveExactlyTheDirectCost) {
     g.neck_px = {0, -100};  // the standing pose's neck
     g.height_px = test::kTestHeightPx;
     // Deep offsets, so that many sign combinations break some normal range.
-    const Joints3 base = test::standing_pose();
+    const Joints3 base = test::standing_person();
     for (int l = 0; l < link_count(body); ++l) {
       const Vector3f d = base[index(kLinks[l].child)] - base[index(kLinks[l].parent)];
       g.d2[l] = 0.6f * d.head<2>();

@@ -82,7 +82,7 @@ TEST(CubeMap, ZeroAndNaNDirectionsDoNotReadOutOfBounds) {
 }
 
 TEST(PriorDirections, StandingPoseReadsInItsFrames) {
-  const PriorDirections d = prior_directions(test::standing_pose(), BodyKind::full);
+  const PriorDirections d = prior_directions(test::standing_person(), BodyKind::full);
   EXPECT_EQ(d.valid, (1U << kPriorTerms) - 1);
   // The trunk is upright: world up is the frame's up axis.
   EXPECT_NEAR(d.dir[kLeanTerm].y(), 1.0f, 1e-5f);
@@ -97,7 +97,7 @@ TEST(PriorDirections, StandingPoseReadsInItsFrames) {
 
 TEST(PriorDirections, TermsReadOnlyTheLinksTheyDeclare) {
   // Changing the depth of a link outside a term's declared links leaves its direction unchanged.
-  const Joints3 base = test::standing_pose();
+  const Joints3 base = test::standing_person();
   const PriorDirections d0 = prior_directions(base, BodyKind::full);
   for (int l = 0; l < kMaxLinks; ++l) {
     Joints3 moved = base;
@@ -117,7 +117,7 @@ TEST(PriorDirections, TermsReadOnlyTheLinksTheyDeclare) {
 
 TEST(ShippedPrior, AllowsStandingAndTheTPose) {
   // Every term of the standing pose and the T-pose is more likely than a uniform guess.
-  for (const Joints3& pose : {test::standing_pose(), test::t_pose()}) {
+  for (const Joints3& pose : {test::standing_person(), test::t_pose()}) {
     const auto terms = shipped().term_costs(pose, BodyKind::full);
     for (int t = 0; t < kPriorTerms; ++t)
       EXPECT_LT(terms[t], PosePrior::kUnknownCost) << (t == kLeanTerm ? "lean" : link_name(t));
@@ -125,14 +125,14 @@ TEST(ShippedPrior, AllowsStandingAndTheTPose) {
 }
 
 TEST(ShippedPrior, ForbidsAnElbowBentBackward) {
-  const Joints3 base = test::standing_pose();
+  const Joints3 base = test::standing_person();
   const Joints3 forward = test::with(base, Joint::left_wrist, Joint::left_elbow, {0, 0, 58});
   const Joints3 backward = test::with(base, Joint::left_wrist, Joint::left_elbow, {0, 0, -58});
   EXPECT_GT(cost(backward) - cost(forward), 2.0f);
 }
 
 TEST(ShippedPrior, ForbidsAKneeBentForward) {
-  const Joints3 base = test::standing_pose();
+  const Joints3 base = test::standing_person();
   const Joints3 back = test::with(base, Joint::left_ankle, Joint::left_knee, {0, 0, -98});
   const Joints3 front = test::with(base, Joint::left_ankle, Joint::left_knee, {0, 0, 98});
   EXPECT_GT(cost(front) - cost(back), 3.0f);
@@ -140,13 +140,13 @@ TEST(ShippedPrior, ForbidsAKneeBentForward) {
 }
 
 TEST(ShippedPrior, ForbidsTheHeadBehindTheBack) {
-  const Joints3 base = test::standing_pose();
+  const Joints3 base = test::standing_person();
   const Joints3 behind = test::with(base, Joint::head, Joint::neck, {0, -25, -68});
   EXPECT_GT(cost(behind) - cost(base), 5.0f);
 }
 
 TEST(ShippedPrior, PrefersTheTrunkUprightToLeaningFarBack) {
-  const Joints3 base = test::standing_pose();
+  const Joints3 base = test::standing_person();
   // Rotating about +x by -60 deg tips the head toward -z: away from the camera the person faces.
   const Joints3 back = test::rotated(base, AngleAxisf(-60 * std::numbers::pi_v<float> / 180,
                                                       Vector3f::UnitX()));
@@ -154,7 +154,7 @@ TEST(ShippedPrior, PrefersTheTrunkUprightToLeaningFarBack) {
 }
 
 TEST(ShippedPrior, UpperBodyReadsOnlyUpperTerms) {
-  const auto terms = shipped().term_costs(test::standing_pose(), BodyKind::upper);
+  const auto terms = shipped().term_costs(test::standing_person(), BodyKind::upper);
   for (int t = link_count(BodyKind::upper); t < kPriorTerms; ++t) EXPECT_EQ(terms[t], 0.0f);
 }
 
@@ -162,7 +162,7 @@ TEST(ShippedPrior, LeftAndRightAreMirrorImages) {
   // Trained with left and right pooled, so a pose and its mirror image cost the same, up to
   // training samples exactly on a bin boundary of the lateral axis (0 and -0 share a bin, so
   // they are not mirrored there): a few hundredths of a nat in the shanks' tables.
-  Joints3 pose = test::with(test::standing_pose(), Joint::left_wrist, Joint::left_elbow,
+  Joints3 pose = test::with(test::standing_person(), Joint::left_wrist, Joint::left_elbow,
                             {-20, 30, 45});
   pose = test::with(pose, Joint::right_ankle, Joint::right_knee, {5, -80, -55});
   Joints3 mirror = pose;
@@ -175,7 +175,7 @@ TEST(ShippedPrior, LeftAndRightAreMirrorImages) {
     std::swap(mirror[index(l)], mirror[index(r)]);
   for (Vector3f& v : mirror) v.x() = -v.x();
   EXPECT_NEAR(cost(mirror), cost(pose), 0.1f);
-  EXPECT_GT(std::abs(cost(pose) - cost(test::standing_pose())), 0.5f);  // the pose matters
+  EXPECT_GT(std::abs(cost(pose) - cost(test::standing_person())), 0.5f);  // the pose matters
 }
 
 TEST(PosePriorCost, FactoredTablesGiveExactlyTheDirectCost) {
@@ -185,7 +185,7 @@ TEST(PosePriorCost, FactoredTablesGiveExactlyTheDirectCost) {
     FrameGeometry g;
     g.neck_px = {320, 140};
     g.height_px = 400;
-    const Joints3 base = test::with(test::standing_pose(), Joint::left_wrist, Joint::left_elbow,
+    const Joints3 base = test::with(test::standing_person(), Joint::left_wrist, Joint::left_elbow,
                                     {20, 30, 45});
     for (int l = 0; l < link_count(body); ++l) {
       const Vector3f d = base[index(kLinks[l].child)] - base[index(kLinks[l].parent)];
@@ -266,7 +266,7 @@ TEST(PosePriorTrainer, ShippedFileIsWhatTheCmuClipsGive) {
 
 std::vector<std::uint8_t> small_file() {
   PosePriorTrainer trainer(PriorTrainOptions{2, 10.0f, 0.1f, true});
-  trainer.add(test::standing_pose());
+  trainer.add(test::standing_person());
   auto prior = trainer.build();
   EXPECT_TRUE(prior);
   return prior->serialize();

@@ -1,4 +1,6 @@
 // Hand-built test poses for the priors: a person standing facing the camera, and its variants.
+// (Not named standing_pose: synthetic_motion.h has one, and two inline functions of one name in
+// one test binary are an ODR violation; the linker kept the wrong one in unoptimised builds.)
 // Camera frame, px (x right, y up, z toward the camera), 400 px tall, proportions of
 // anthropometry.h.
 #pragma once
@@ -14,7 +16,7 @@ inline constexpr float kTestHeightPx = 400.0f;
 
 // Arms hanging at the sides, legs straight, head up; the person's left at +x. No limb lies
 // exactly along an axis of the trunk's frame (so no direction sits on a histogram bin boundary).
-inline Joints3 standing_pose() {
+inline Joints3 standing_person() {
   Joints3 p{};
   const auto set = [&](Joint j, float x, float y, float z) { p[index(j)] = {x, y, z}; };
   set(Joint::neck, 0, 100, 0);
@@ -37,7 +39,7 @@ inline Joints3 standing_pose() {
 
 // Arms straight out to the sides: the calibration pose.
 inline Joints3 t_pose() {
-  Joints3 p = standing_pose();
+  Joints3 p = standing_person();
   p[index(Joint::left_elbow)] = {52 + 74, 100, 0};
   p[index(Joint::left_wrist)] = {52 + 74 + 58, 100, 0};
   p[index(Joint::right_elbow)] = {-52 - 74, 100, 0};
