@@ -90,6 +90,7 @@ struct FlipDecoder::Impl {
   void choose_transition(const Layer& prev, Layer& cur);
   void score_fast(Layer& cur);
   void score_exhaustive(Layer& cur);
+  void build_reach(const Layer& prev, const Layer& cur);
   void build_tables(const Layer& cur);
   std::size_t table_index(int m, int sb, int pb) const;
   int window(const Layer& cur, const Layer*& p1, const Layer*& p2) const;
@@ -140,6 +141,14 @@ struct FlipDecoder::Impl {
   std::array<std::array<std::int8_t, kMaxBranchLinks>, kBranchCount> local_parent{};
   std::vector<std::uint8_t> prev_sub;  // per varying branch and predecessor subset: its index
   std::vector<std::uint32_t> sub_offset;  // per subset and branch: offset in a table row
+  // Re-acquisition (config.reacquire_nats finite): every predecessor the transition into the
+  // current layer can name (index mask * block + subset), seen through any set of sign changes
+  // of links two-state in both frames: its cost, exactly (double: v + C |R| has no rounding for
+  // the costs that occur) and as the float the search adds to, and the actual node behind it.
+  bool reacquire = false;
+  std::vector<double> reach_exact;
+  std::vector<float> reach_cost;
+  std::vector<std::int32_t> reach_node;
   std::vector<std::int32_t> trace;  // confidence: current ancestor of each candidate
   std::vector<float> trace_cost;
   // Continuous depth: the smoother and its window of observations along the best path.
@@ -162,6 +171,7 @@ FlipDecoder::Impl::Impl(const DecoderConfig& c)
   MOCAP_CHECK(c.fps > 0, "fps must be > 0");
   MOCAP_CHECK(c.max_flips_per_transition >= 0 && c.max_flips_per_transition <= kMaxVariable,
               "max_flips_per_transition out of range");
+  MOCAP_CHECK(c.reacquire_nats >= 0, "reacquire_nats must be >= 0 (infinity: off)");
   order = cost->order();
   config.geometry.body = c.body;
   config.geometry.noise_px = c.noise_px;
@@ -189,6 +199,13 @@ FlipDecoder::Impl::Impl(const DecoderConfig& c)
     // Table: [local mask][subset at k][subset at k-1 (second order)].
     const std::size_t width = std::size_t{1} << c.max_flips_per_transition;
     tables[b].resize((std::size_t{1} << spans[b].count) * width * (order == 2 ? width : 1));
+  }
+  reacquire = std::isfinite(c.reacquire_nats);
+  if (reacquire) {
+    const std::size_t n = (std::size_t{1} << links) * static_cast<std::size_t>(block_max);
+    reach_exact.resize(n);
+    reach_cost.resize(n);
+    reach_node.resize(n);
   }
   prev_sub.resize(std::size_t{kBranchCount} << kMaxVariable);
   sub_offset.resize(std::size_t{kBranchCount} << kMaxVariable);
@@ -392,6 +409,67 @@ static inline void relax(float value, std::int32_t index, float& best, std::int3
   }
 }
 
+// With re-acquisition, ties in the total go to the predecessor whose own cost (exact) is lower,
+// then to the lowest index: the order that taking the best predecessor of each named one first
+// (the fast decoder) and comparing every pair at once (the exhaustive one) both give.
+static inline void relax_exact(float value, double exact, std::int32_t index, float& best,
+                               double& best_exact, std::int32_t& best_index) {
+  if (value < best || (value == best && value < kInf &&
+                       (exact < best_exact || (exact == best_exact && index < best_index)))) {
+    best = value;
+    best_exact = exact;
+    best_index = index;
+  }
+}
+
+// The re-acquisition layer: for every mask q over the previous frame's two-state links and
+// every predecessor subset, the cheapest previous node that differs from q only in links
+// two-state in both frames, at its cost plus reacquire_nats per differing link. A distance
+// transform on the hypercube, one pass per such link (in increasing order, as the exhaustive
+// decoder adds the costs); ties to the lowest node index.
+void FlipDecoder::Impl::build_reach(const Layer& prev, const Layer& cur) {
+  const auto bp = static_cast<std::size_t>(prev.block);
+  const unsigned two = prev.g.two_state_mask;
+  for (unsigned m = two;; m = (m - 1) & two) {
+    std::fill_n(&reach_exact[m * bp], bp, static_cast<double>(kInf));
+    std::fill_n(&reach_node[m * bp], bp, -1);
+    if (m == 0) break;
+  }
+  for (int p = 0; p < prev.poses; ++p) {
+    const std::size_t row = prev.masks[static_cast<std::size_t>(p)] * bp;
+    for (std::size_t sp = 0; sp < bp; ++sp) {
+      const std::size_t node = static_cast<std::size_t>(p) * bp + sp;
+      if (!(prev.nodes[node].cost < kInf)) continue;
+      reach_exact[row + sp] = prev.nodes[node].cost;
+      reach_node[row + sp] = static_cast<std::int32_t>(node);
+    }
+  }
+  const double c = config.reacquire_nats;
+  for (int l = 0; l < links; ++l) {
+    if (!(cur.in.same >> l & 1U)) continue;
+    const unsigned bit = 1U << l, rest = two & ~bit;
+    for (unsigned m = rest;; m = (m - 1) & rest) {
+      double* a = &reach_exact[m * bp];
+      double* d = &reach_exact[(m | bit) * bp];
+      std::int32_t* na = &reach_node[m * bp];
+      std::int32_t* nd = &reach_node[(m | bit) * bp];
+      for (std::size_t sp = 0; sp < bp; ++sp) {
+        const double xa = a[sp], xd = d[sp];
+        const std::int32_t ia = na[sp], id = nd[sp];
+        const double ya = xd + c, yd = xa + c;
+        if (ya < xa || (ya == xa && ya < kInf && id < ia)) a[sp] = ya, na[sp] = id;
+        if (yd < xd || (yd == xd && yd < kInf && ia < id)) d[sp] = yd, nd[sp] = ia;
+      }
+      if (m == 0) break;
+    }
+  }
+  for (unsigned m = two;; m = (m - 1) & two) {
+    for (std::size_t sp = 0; sp < bp; ++sp)
+      reach_cost[m * bp + sp] = static_cast<float>(reach_exact[m * bp + sp]);
+    if (m == 0) break;
+  }
+}
+
 // Branches in the order their costs are added up, in both decoders (so that both get the same
 // floating-point sums): those whose links cannot change in the previous transition first, as
 // their terms do not depend on the predecessor node and can be added once per node.
@@ -414,7 +492,11 @@ int FlipDecoder::Impl::sum_order(const Layer& cur, std::array<int, kBranchCount>
 void FlipDecoder::Impl::score_fast(Layer& cur) {
   const Layer& prev = layer(cur.frame - 1);
   build_tables(cur);
-  index_poses(prev);
+  if (reacquire) {
+    build_reach(prev, cur);
+  } else {
+    index_poses(prev);
+  }
   std::array<int, kBranchCount> branches{};
   const int fixed = sum_order(cur, branches);
   int varying = 0;
@@ -437,6 +519,7 @@ void FlipDecoder::Impl::score_fast(Layer& cur) {
           static_cast<std::uint32_t>(static_cast<std::size_t>(cur.in.sub(sb, b)) * inner);
   std::array<const float*, kBranchCount> rows{};
   std::array<const float*, kBranchCount> pose_rows{};
+  std::array<float, 1 << kMaxVariable> t{};  // per predecessor subset: the transition's cost
   for (int p = 0; p < cur.poses; ++p) {
     const FlipMask mask = cur.masks[p];
     for (int b = 0; b < kBranchCount; ++b) {
@@ -445,10 +528,14 @@ void FlipDecoder::Impl::score_fast(Layer& cur) {
     }
     // First order: one node per pose, best over every subset. Second order: one node per subset.
     float best1 = kInf;
+    double best1_exact = kInf;
     std::int32_t best1_index = -1;
     for (int s = 0; s < n_sub; ++s) {
-      const int q = find_pose(pred_mask(cur, mask, s));
+      const FlipMask named = pred_mask(cur, mask, s);
+      // The predecessor's row: its mask in the re-acquisition layer, or its pose index.
+      const int q = reacquire ? static_cast<int>(named) : find_pose(named);
       float best = kInf;
+      double best_exact = kInf;
       std::int32_t best_index = -1;
       if (q >= 0) {
         const std::uint32_t* offset = &sub_offset[static_cast<std::size_t>(s * kBranchCount)];
@@ -461,40 +548,43 @@ void FlipDecoder::Impl::score_fast(Layer& cur) {
           const int b = branches[fixed + i];
           rows[i] = pose_rows[b] + offset[b];
         }
-        const Node* pred = &prev.nodes[static_cast<std::size_t>(q * bp)];
         const std::uint8_t* sub0 = &prev_sub[0];
         const std::uint8_t* sub1 = &prev_sub[static_cast<std::size_t>(bp)];
-        // Predecessors of one node are contiguous and visited in increasing index, so a strict
-        // comparison keeps the lowest index on ties, as relax() does.
-        int arg = -1;
         if (varying == 0) {
-          for (int sp = 0; sp < bp; ++sp) {
-            const float c = pred[sp].cost + base;
-            if (c < best) best = c, arg = sp;
-          }
+          for (int sp = 0; sp < bp; ++sp) t[sp] = base;
         } else if (varying == 1) {
-          for (int sp = 0; sp < bp; ++sp) {
-            const float c = pred[sp].cost + (base + rows[0][sub0[sp]]);
-            if (c < best) best = c, arg = sp;
-          }
+          for (int sp = 0; sp < bp; ++sp) t[sp] = base + rows[0][sub0[sp]];
         } else if (varying == 2) {
-          for (int sp = 0; sp < bp; ++sp) {
-            const float c = pred[sp].cost + ((base + rows[0][sub0[sp]]) + rows[1][sub1[sp]]);
-            if (c < best) best = c, arg = sp;
-          }
+          for (int sp = 0; sp < bp; ++sp) t[sp] = (base + rows[0][sub0[sp]]) + rows[1][sub1[sp]];
         } else {
           for (int sp = 0; sp < bp; ++sp) {
-            float t = base;
-            for (int i = 0; i < varying; ++i) t += rows[i][prev_sub[static_cast<std::size_t>(i * bp + sp)]];
-            const float c = pred[sp].cost + t;
-            if (c < best) best = c, arg = sp;
+            float v = base;
+            for (int i = 0; i < varying; ++i) v += rows[i][prev_sub[static_cast<std::size_t>(i * bp + sp)]];
+            t[sp] = v;
           }
         }
-        if (arg >= 0) best_index = q * bp + arg;
+        const auto row = static_cast<std::size_t>(q) * static_cast<std::size_t>(bp);
+        if (!reacquire) {
+          // Predecessors of one node are contiguous and visited in increasing index, so a
+          // strict comparison keeps the lowest index on ties, as relax() does.
+          const Node* pred = &prev.nodes[row];
+          int arg = -1;
+          for (int sp = 0; sp < bp; ++sp) {
+            const float c = pred[sp].cost + t[sp];
+            if (c < best) best = c, arg = sp;
+          }
+          if (arg >= 0) best_index = static_cast<std::int32_t>(row) + arg;
+        } else {
+          for (int sp = 0; sp < bp; ++sp)
+            relax_exact(reach_cost[row + sp] + t[sp], reach_exact[row + sp], reach_node[row + sp],
+                        best, best_exact, best_index);
+        }
         stats.transitions += bp;
       }
       if (order == 2) {
         cur.nodes.push_back({best + cur.unary[p], best_index});
+      } else if (reacquire) {
+        relax_exact(best, best_exact, best_index, best1, best1_exact, best1_index);
       } else {
         relax(best, best_index, best1, best1_index);
       }
@@ -512,36 +602,69 @@ void FlipDecoder::Impl::score_exhaustive(Layer& cur) {
   const std::int32_t prev_nodes = static_cast<std::int32_t>(prev.nodes.size());
   std::array<int, kBranchCount> branches{};
   sum_order(cur, branches);
+  const auto variable = cur.in.bits[(1 << cur.in.count) - 1];
+  // The cost of every pair, in full, for predecessor pose m1 read as `named` (the same pose
+  // unless links were re-acquired) and previous subset sp.
+  const auto pair_cost = [&](FlipMask named, int sp, FlipMask mask) {
+    float t = 0;
+    const Layer* ls[3];
+    FlipMask ms[3];
+    if (order == 1) {
+      ls[0] = &prev; ls[1] = &cur; ms[0] = named; ms[1] = mask;
+    } else {
+      ls[0] = p2; ls[1] = &prev; ls[2] = &cur;
+      ms[0] = count ? pred_mask(prev, named, sp) : 0; ms[1] = named; ms[2] = mask;
+    }
+    for (int b : branches)
+      if (b >= 0) t += branch_window_cost(b, ls, ms, count);
+    ++stats.transitions;
+    return t;
+  };
   for (int p = 0; p < cur.poses; ++p) {
     const FlipMask mask = cur.masks[p];
     for (int s = 0; s < n_sub; ++s) {
       float best = kInf;
+      double best_exact = kInf;
       std::int32_t best_index = -1;
-      for (std::int32_t pi = 0; pi < prev_nodes; ++pi) {  // every node of the previous layer
-        const float v = prev.nodes[static_cast<std::size_t>(pi)].cost;
-        if (!(v < kInf)) continue;
-        const FlipMask m1 = prev.masks[static_cast<std::size_t>(pi / prev.block)];
-        // A second-order node is a pair of poses: only nodes that share the middle pose are
-        // joined by an edge at all.
-        if (order == 2 && m1 != pred_mask(cur, mask, s)) continue;
-        float t = 0;
-        const Layer* ls[3];
-        FlipMask ms[3];
-        if (order == 1) {
-          ls[0] = &prev; ls[1] = &cur; ms[0] = m1; ms[1] = mask;
-        } else {
-          const int sp = pi % prev.block;
-          ls[0] = p2; ls[1] = &prev; ls[2] = &cur;
-          ms[0] = count ? pred_mask(prev, m1, sp) : 0; ms[1] = m1; ms[2] = mask;
+      if (!reacquire) {
+        for (std::int32_t pi = 0; pi < prev_nodes; ++pi) {  // every node of the previous layer
+          const float v = prev.nodes[static_cast<std::size_t>(pi)].cost;
+          if (!(v < kInf)) continue;
+          const FlipMask m1 = prev.masks[static_cast<std::size_t>(pi / prev.block)];
+          // A second-order node is a pair of poses: only nodes that share the middle pose are
+          // joined by an edge at all.
+          if (order == 2 && m1 != pred_mask(cur, mask, s)) continue;
+          const float t = pair_cost(m1, pi % prev.block, mask);
+          // Gating, applied after the cost as the plain algorithm would: outside the variable
+          // links a predecessor must be what pred_mask() makes of this pose.
+          if (((m1 ^ (mask & cur.in.same)) & ~variable) != 0) continue;
+          relax(v + t, pi, best, best_index);
         }
-        for (int b : branches)
-          if (b >= 0) t += branch_window_cost(b, ls, ms, count);
-        ++stats.transitions;
-        // Gating, applied after the cost as the plain algorithm would: outside the variable
-        // links a predecessor must be what pred_mask() makes of this pose.
-        const auto variable = cur.in.bits[(1 << cur.in.count) - 1];
-        if (((m1 ^ (mask & cur.in.same)) & ~variable) != 0) continue;
-        relax(v + t, pi, best, best_index);
+      } else {
+        // Every node of the previous layer against every predecessor the gating names (the
+        // node's own one for second order): joined if they differ only in links two-state in
+        // both frames, at reacquire_nats per differing link.
+        // The transition's cost depends on the named predecessor and the previous subset only,
+        // so it is evaluated (in full) once for each of them.
+        const int named_lo = order == 2 ? s : 0;
+        const int named_hi = order == 2 ? s + 1 : 1 << cur.in.count;
+        for (int sv = named_lo; sv < named_hi; ++sv) {
+          const FlipMask named = pred_mask(cur, mask, sv);
+          std::array<float, 1 << kMaxVariable> t_of{};
+          for (int sp = 0; sp < prev.block; ++sp) t_of[sp] = pair_cost(named, sp, mask);
+          for (std::int32_t pi = 0; pi < prev_nodes; ++pi) {
+            const float v = prev.nodes[static_cast<std::size_t>(pi)].cost;
+            if (!(v < kInf)) continue;
+            const FlipMask m1 = prev.masks[static_cast<std::size_t>(pi / prev.block)];
+            const float t = t_of[static_cast<std::size_t>(pi % prev.block)];
+            const unsigned changed = m1 ^ named;
+            if ((changed & ~static_cast<unsigned>(cur.in.same)) != 0) continue;
+            double exact = v;
+            for (int l = 0; l < links; ++l)
+              if (changed >> l & 1U) exact += config.reacquire_nats;
+            relax_exact(static_cast<float>(exact) + t, exact, pi, best, best_exact, best_index);
+          }
+        }
       }
       cur.nodes.push_back({best + cur.unary[p], best_index});
     }
@@ -615,6 +738,7 @@ void FlipDecoder::Impl::finalize(std::int64_t newest, std::int64_t frame, PoseEs
   const std::uint16_t two = F.g.two_state_mask;
   out.mask = static_cast<FlipMask>((mask_of(trace[0]) & two) | (carried_signs & ~two));
   out.variable = F.in.bits[(1 << F.in.count) - 1];
+  if (reacquire) out.variable = static_cast<FlipMask>(out.variable | F.in.same);
   out.sign_confidence.fill(0.5f);
   out.dz_sigma.fill(0.0f);
   out.sign_z.fill(0.0f);

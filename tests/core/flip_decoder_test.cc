@@ -57,6 +57,65 @@ TEST(FlipDecoder, SecondOrderCostFollowsALinkThroughTheImagePlane) {
   }
 }
 
+TEST(FlipDecoder, ReacquisitionStillFollowsALinkThroughTheImagePlane) {
+  const auto truth = crossing();
+  DecoderConfig config = noiseless(CostKind::velocity, 5);
+  config.reacquire_nats = 8.0f;
+  EXPECT_EQ(wrong_forearm_signs(run(config, truth), truth), 0);
+}
+
+// Charges `nats` in every frame where the left forearm points away from the camera: evidence
+// (like a learned prior's) that the path's sign is wrong.
+class ForearmTowardCamera final : public UnaryCost {
+ public:
+  explicit ForearmTowardCamera(float nats) : nats_(nats) {}
+  float cost(const Joints3& pose, const FrameGeometry&) const override {
+    return pose[index(Joint::left_wrist)].z() < pose[index(Joint::left_elbow)].z() ? nats_ : 0.0f;
+  }
+
+ private:
+  float nats_;
+};
+
+// The forearm stays 40-55 degrees toward the camera (about 35-45 px out of the image plane) for
+// 30 frames, but the decoder is told the first pose with it pointing away: its sign is wrong
+// from the start, far from the plane, where the gating never lets it change.
+int wrong_signs_after_a_wrong_start(float reacquire_nats, float evidence_nats) {
+  const auto truth = test::forearm_swing(30, 40, 0.5f);
+  Joints3 wrong = truth.front();
+  const Eigen::Vector3f elbow = wrong[index(Joint::left_elbow)];
+  Eigen::Vector3f& wrist = wrong[index(Joint::left_wrist)];
+  wrist.z() = elbow.z() - (wrist.z() - elbow.z());
+  DecoderConfig config = noiseless(CostKind::velocity, 5);
+  config.reacquire_nats = reacquire_nats;
+  const ForearmTowardCamera evidence(evidence_nats);
+  FlipDecoder decoder(config);
+  decoder.add_unary_cost(&evidence);
+  decoder.set_initial_pose(wrong);
+  std::vector<PoseEstimate> out;
+  PoseEstimate e;
+  for (const Joints3& pose : truth)
+    if (decoder.push(test::project(pose), e)) out.push_back(e);
+  while (decoder.flush(e)) out.push_back(e);
+  EXPECT_EQ(out.size(), truth.size());
+  return wrong_forearm_signs(out, truth);
+}
+
+TEST(FlipDecoder, StrongEvidenceReacquiresAWrongSignFarFromThePlane) {
+  // 3 nats a frame against 8 for the change: within the lag the evidence pays for it, so only
+  // the (known, wrong) first frame keeps the wrong sign.
+  EXPECT_EQ(wrong_signs_after_a_wrong_start(8.0f, 3.0f), 1);
+}
+
+TEST(FlipDecoder, WeakEvidenceDoesNotReacquire) {
+  // 0.1 nats a frame: 3 nats over the whole clip, less than the 8 a change costs.
+  EXPECT_EQ(wrong_signs_after_a_wrong_start(8.0f, 0.1f), 30);
+}
+
+TEST(FlipDecoder, WithoutReacquisitionEvenStrongEvidenceCannotCorrectAFarSign) {
+  EXPECT_EQ(wrong_signs_after_a_wrong_start(std::numeric_limits<float>::infinity(), 3.0f), 30);
+}
+
 TEST(FlipDecoder, FirstOrderCostBouncesOffTheImagePlane) {
   // |a - b|^2 < |a + b|^2: a cost on consecutive poses prefers the mirror image after a crossing.
   const auto truth = crossing();
@@ -100,9 +159,13 @@ TEST(FlipDecoder, FastAndExhaustiveFindTheSamePath) {
   const auto truth = test::forearm_swing(25, 20, 7);
   for (BodyKind body : {BodyKind::upper, BodyKind::full}) {
     for (CostKind cost : {CostKind::depth_change, CostKind::velocity, CostKind::angular, CostKind::hmm}) {
-      DecoderConfig fast = noiseless(cost, 4);
-      fast.body = body;
-      expect_same_path(fast, truth, std::string(cost_name(cost)));
+      for (float reacquire : {std::numeric_limits<float>::infinity(), 0.5f, 8.0f}) {
+        DecoderConfig fast = noiseless(cost, 4);
+        fast.body = body;
+        fast.reacquire_nats = reacquire;
+        expect_same_path(fast, truth,
+                         std::string(cost_name(cost)) + " reacquire " + std::to_string(reacquire));
+      }
     }
   }
 }
@@ -112,11 +175,16 @@ TEST(FlipDecoder, FastAndExhaustiveAgreeWhenTransitionsAreCapped) {
   const auto truth = test::forearm_swing(25, 20, 7);
   for (int flips : {0, 1, 2}) {
     for (int nodes : {64, 1 << 16}) {
-      DecoderConfig fast = noiseless(CostKind::velocity, 4);
-      fast.body = BodyKind::full;
-      fast.max_flips_per_transition = flips;
-      fast.max_layer_nodes = nodes;
-      expect_same_path(fast, truth, "flips " + std::to_string(flips) + " nodes " + std::to_string(nodes));
+      for (float reacquire : {std::numeric_limits<float>::infinity(), 4.0f}) {
+        DecoderConfig fast = noiseless(CostKind::velocity, 4);
+        fast.body = BodyKind::full;
+        fast.max_flips_per_transition = flips;
+        fast.max_layer_nodes = nodes;
+        fast.reacquire_nats = reacquire;
+        expect_same_path(fast, truth, "flips " + std::to_string(flips) + " nodes " +
+                                          std::to_string(nodes) + " reacquire " +
+                                          std::to_string(reacquire));
+      }
     }
   }
 }
@@ -199,6 +267,7 @@ TEST(FlipDecoder, FastAndExhaustiveFindTheSamePathWithEvidenceAndClampedDepth) {
       DecoderConfig fast = noiseless(CostKind::velocity, 4);
       fast.body = body;
       fast.continuous_depth = continuous;
+      fast.reacquire_nats = continuous ? 6.0f : std::numeric_limits<float>::infinity();
       DecoderConfig exhaustive = fast;
       exhaustive.decoder = DecoderKind::exhaustive;
       std::vector<FlipMask> a, b;

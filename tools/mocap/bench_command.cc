@@ -1,4 +1,5 @@
 // `mocap bench`: decode cost per frame, fast vs exhaustive, allocations per frame.
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -81,6 +82,9 @@ Command add_bench_command(CLI::App& app) {
                   "push no simulated occlusion cues");
   bench->add_flag("--clamp", [a](std::int64_t) { a->bo.continuous_depth = false; },
                   "the paper's clamped depth instead of the depth smoother");
+  bench->add_option("--reacquire", a->bo.reacquire_nats,
+                    "nats for a link to change sign in any transition (inf: off)")
+      ->check(CLI::Range(0.0, std::numeric_limits<double>::infinity()));
   bench->add_flag("--json", a->json, "print JSON");
   return {bench, [a] { return run_bench_command(*a); }};
 }

@@ -1,4 +1,5 @@
 // `mocap eval`: reconstruct a BVH clip from its 2D projection and score it against the clip.
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -67,6 +68,10 @@ Command add_eval_command(CLI::App& app) {
   eval->add_option("--angular-speed", eo.decoder.max_angular_speed,
                    "fastest a link turns (rad/s): bounds which signs may change between frames")
       ->check(CLI::Range(0.1, 1000.0));
+  eval->add_option("--reacquire", eo.decoder.reacquire_nats,
+                   "nats for a link to change sign in any transition, far from the image plane "
+                   "too (a re-acquisition); inf: only the gated flips")
+      ->check(CLI::Range(0.0, std::numeric_limits<double>::infinity()));
   eval->add_option("--plane", eo.decoder.geometry.plane_fraction,
                    "depth offsets below this share of the link length count as in the plane")
       ->check(CLI::Range(0.0, 1.0));

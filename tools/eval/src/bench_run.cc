@@ -71,6 +71,7 @@ Result<nlohmann::json> run_bench(std::string_view bvh_text, const BenchOptions& 
   j["noise_px"] = options.noise_px;
   j["depth"] = options.continuous_depth ? "continuous" : "clamp";
   j["evidence"] = options.evidence ? "occlusion (simulated)" : "none";
+  j["reacquire_nats"] = options.reacquire_nats;
   double allocations = 0;
   for (BodyKind body : {BodyKind::upper, BodyKind::full}) {
     SceneOptions so;
@@ -84,6 +85,7 @@ Result<nlohmann::json> run_bench(std::string_view bvh_text, const BenchOptions& 
     config.lag = options.lag;
     config.noise_px = static_cast<float>(options.noise_px);
     config.continuous_depth = options.continuous_depth;
+    config.reacquire_nats = options.reacquire_nats;
     const auto& unary = body == BodyKind::upper ? options.unary_upper : options.unary_full;
     j["unary_costs"] = unary.size();
     const std::string name(body_name(body));

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string_view>
@@ -66,6 +67,14 @@ struct DecoderConfig {
   // At most this many links may change sign in one transition (the ones nearest the plane);
   // bounds the work and memory of a transition.
   int max_flips_per_transition = 4;
+  // Re-acquisition: besides the gated flips above, any link two-state in both frames may change
+  // sign in any transition at this cost (nats per link). The jump itself is not charged by the
+  // smoothness term: it costs this instead, and the motion before and after is scored as usual,
+  // with the link's earlier frames in the cost's window read with its new sign (the mirror
+  // image that 2D alone cannot tell apart). This lets a prior that disagrees with the path for
+  // several frames correct a sign far from the image plane. Exact: a layer of the search (every
+  // previous node seen through any set of such changes), in fixed memory. Infinity: off.
+  float reacquire_nats = std::numeric_limits<float>::infinity();
   // Capacity of one layer (candidates of one frame, or pairs of them for second-order costs).
   int max_layer_nodes = 1 << 16;
   // Depth as a continuous signed quantity per link (depth_model.h): the output depth of every
@@ -104,8 +113,9 @@ struct PoseEstimate {
   FlipMask mask = 0;          // the chosen signs (see FrameGeometry)
   Joints3 joints{};           // camera frame, px, neck at (u, -v, 0)
   FrameGeometry geometry{};   // what the decoder saw in this frame (for baselines and reports)
-  // Links whose sign could differ from the previous frame's (flips the gating allowed, and links
-  // entering the image plane); all others kept their sign from frame - 1.
+  // Links whose sign could differ from the previous frame's (flips the gating allowed, links
+  // entering the image plane, and with re-acquisition every link two-state in both frames); all
+  // others kept their sign from frame - 1.
   FlipMask variable = 0;
   // Per link: probability that its depth sign is right. Decided (two-state) links: from the
   // cost margin to the best solution with that link's sign the other way. In-plane links: from

@@ -19,6 +19,7 @@ struct BenchOptions {
   int exhaustive_frames = 300;  // the exhaustive decoder is timed on the clip's first frames
   bool continuous_depth = true;  // the depth smoother on (the default decoder)
   bool evidence = true;          // simulated occlusion cues pushed with every frame
+  float reacquire_nats = DecoderConfig{}.reacquire_nats;  // the decoder's default
   // Pose costs (priors) per body, added to both decoders; not owned.
   std::vector<const UnaryCost*> unary_upper, unary_full;
 };
