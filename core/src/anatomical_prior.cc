@@ -242,13 +242,18 @@ float AnatomicalPrior::direct(const Joints3& pose, float height_px) const {
   return options_.weight * sum;
 }
 
+void AnatomicalPrior::prepare(const FrameGeometry& g) const {
+  if (!tables_.holds(g))
+    tables_.fill(g, [&](int part, const Joints3& p) {
+      return weighted_part(options_, part, p, g.height_px);
+    });
+}
+
 float AnatomicalPrior::cost(const Joints3& pose, const FrameGeometry& g) const {
   FlipMask mask = 0;
   if (!tables_.lookup(pose, mask)) {
     if (tables_.holds(g)) return direct(pose, g.height_px);  // not a pose of this frame
-    tables_.fill(g, [&](int part, const Joints3& p) {
-      return weighted_part(options_, part, p, g.height_px);
-    });
+    prepare(g);
     if (!tables_.lookup(pose, mask)) return direct(pose, g.height_px);
   }
   return options_.weight * tables_.sum(mask);

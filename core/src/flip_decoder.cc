@@ -241,10 +241,21 @@ void FlipDecoder::Impl::build_layer(Layer& L, const Joints2& px, const ImageEvid
   L.unary.assign(static_cast<std::size_t>(n), 0.0f);
   const bool cues = evidence != nullptr && evidence->cue_count > 0;
   if (unary_count > 0 || cues) {
+    // Tabulated costs need no pose per candidate; build it only for the others and the cues.
+    bool need_pose = cues;
+    for (int i = 0; i < unary_count; ++i) {
+      if (unary[i]->by_mask()) {
+        unary[i]->prepare(L.g);
+      } else {
+        need_pose = true;
+      }
+    }
+    Joints3 pose{};
     for (int p = 0; p < n; ++p) {
-      const Joints3 pose = pose_from_mask(L.g, L.masks[p], config.body);
+      if (need_pose) pose = pose_from_mask(L.g, L.masks[p], config.body);
       float u = 0;
-      for (int i = 0; i < unary_count; ++i) u += unary[i]->cost(pose, L.g);
+      for (int i = 0; i < unary_count; ++i)
+        u += unary[i]->by_mask() ? unary[i]->mask_cost(L.masks[p]) : unary[i]->cost(pose, L.g);
       if (cues) u += occlusion_cost(pose, *evidence, config.body, config.evidence_softness_px);
       L.unary[p] = u;
     }

@@ -212,15 +212,23 @@ PosePriorCost::PosePriorCost(const PosePrior& prior, BodyKind body, float weight
       tables_(std::span(all_term_links()).first(static_cast<std::size_t>(link_count(body))),
               body) {}
 
+void PosePriorCost::fill(const FrameGeometry& g) const {
+  tables_.fill(g, [&](int term, const Joints3& p) {
+    Vec3 dir;
+    return prior_term_direction(p, body_, term, dir) ? prior_->term_cost(term, dir)
+                                                     : PosePrior::kUnknownCost;
+  });
+}
+
+void PosePriorCost::prepare(const FrameGeometry& g) const {
+  if (!tables_.holds(g)) fill(g);
+}
+
 float PosePriorCost::cost(const Joints3& pose, const FrameGeometry& g) const {
   FlipMask mask = 0;
   if (!tables_.lookup(pose, mask)) {
     if (tables_.holds(g)) return weight_ * prior_->cost(pose, body_);  // not a pose of this frame
-    tables_.fill(g, [&](int term, const Joints3& p) {
-      Vec3 dir;
-      return prior_term_direction(p, body_, term, dir) ? prior_->term_cost(term, dir)
-                                                       : PosePrior::kUnknownCost;
-    });
+    fill(g);
     if (!tables_.lookup(pose, mask)) return weight_ * prior_->cost(pose, body_);
   }
   return weight_ * tables_.sum(mask);

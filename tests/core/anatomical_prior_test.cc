@@ -154,6 +154,13 @@ TEST(AnatomicalPrior, FactoredTablesGiveExactlyTheDirectCost) {
         largest = std::max(largest, direct);
       }
     EXPECT_GT(largest, 1.0f);  // the frame exercises the costs
+    // By mask, as the decoder scores candidates: the same, bit for bit.
+    ASSERT_TRUE(prior.by_mask());
+    prior.prepare(g);
+    for (unsigned m = 0; m < 1U << link_count(body); m += body == BodyKind::full ? 29 : 1)
+      ASSERT_EQ(prior.mask_cost(static_cast<FlipMask>(m)),
+                prior.direct(pose_from_mask(g, static_cast<FlipMask>(m), body), g.height_px))
+          << m;
   }
 }
 

@@ -207,6 +207,14 @@ TEST(PosePriorCost, FactoredTablesGiveExactlyTheDirectCost) {
     EXPECT_EQ(factored.cost(odd, g), 2.0f * shipped().cost(odd, body));
     EXPECT_EQ(factored.cost(pose_from_mask(g, 0x3, body), g),
               2.0f * shipped().cost(pose_from_mask(g, 0x3, body), body));
+    // By mask, as the decoder scores candidates (after another frame was held): the same.
+    ASSERT_TRUE(factored.by_mask());
+    factored.prepare(other);
+    factored.prepare(g);
+    for (unsigned m = 0; m < 1U << link_count(body); m += body == BodyKind::full ? 37 : 1)
+      ASSERT_EQ(factored.mask_cost(static_cast<FlipMask>(m)),
+                2.0f * shipped().cost(pose_from_mask(g, static_cast<FlipMask>(m), body), body))
+          << m;
   }
 }
 

@@ -4,11 +4,15 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "mocap/core/anatomical_prior.h"
+#include "mocap/core/pose_prior.h"
 #include "mocap/eval/bench_run.h"
+#include "mocap/eval/prior_file.h"
 
 namespace mocap::eval {
 namespace {
@@ -101,6 +105,30 @@ TEST(BenchRun, ComparesDecodersOnTheSameFramesAndCountsAllocations) {
   EXPECT_TRUE(j["same_path_upper"].get<bool>());
   EXPECT_TRUE(j["same_path_full"].get<bool>());
   EXPECT_EQ(j["allocations_per_frame"].get<double>(), 0.0);
+}
+
+TEST(BenchRun, FastAndExhaustiveFindTheSamePathWithEverythingOn) {
+  // Continuous depth, simulated occlusion cues, re-acquisition (the defaults), the shipped
+  // learned prior at eval's weight and the anatomical priors, both bodies.
+  auto prior = load_pose_prior(MOCAP_FIXTURES_DIR "/../../data/prior/cmu_pose_prior.bin");
+  ASSERT_TRUE(prior.ok()) << prior.error();
+  const PosePriorCost learned_upper(*prior, BodyKind::upper, 32.0f);
+  const PosePriorCost learned_full(*prior, BodyKind::full, 32.0f);
+  AnatomyOptions upper_options, full_options;
+  upper_options.body = BodyKind::upper;
+  full_options.body = BodyKind::full;
+  const AnatomicalPrior anatomy_upper(upper_options), anatomy_full(full_options);
+  BenchOptions o;
+  o.repeats = 1;
+  o.exhaustive_frames = 12;
+  ASSERT_TRUE(std::isfinite(o.reacquire_nats));
+  ASSERT_TRUE(o.evidence && o.continuous_depth);
+  o.unary_upper = {&learned_upper, &anatomy_upper};
+  o.unary_full = {&learned_full, &anatomy_full};
+  auto r = run_bench(excerpt(), o);
+  ASSERT_TRUE(r.ok()) << r.error();
+  EXPECT_TRUE((*r)["same_path_upper"].get<bool>());
+  EXPECT_TRUE((*r)["same_path_full"].get<bool>());
 }
 
 TEST(EvalRun, SharedClipsStayWithinTheirKnownBounds) {

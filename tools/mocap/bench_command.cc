@@ -38,7 +38,7 @@ int run_bench_command(BenchArgs& a) {
   for (BodyKind body : {BodyKind::upper, BodyKind::full}) {
     auto& list = body == BodyKind::upper ? a.bo.unary_upper : a.bo.unary_full;
     if (!a.prior_path.empty()) {
-      a.costs.push_back(std::make_unique<PosePriorCost>(a.prior, body, 8.0f));  // eval's default
+      a.costs.push_back(std::make_unique<PosePriorCost>(a.prior, body, 32.0f));  // eval's default
       list.push_back(a.costs.back().get());
     }
     if (a.anatomy) {

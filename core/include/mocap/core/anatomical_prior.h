@@ -45,6 +45,9 @@ class AnatomicalPrior final : public UnaryCost {
  public:
   explicit AnatomicalPrior(const AnatomyOptions& options);
   float cost(const Joints3& pose, const FrameGeometry& g) const override;
+  bool by_mask() const override { return true; }
+  void prepare(const FrameGeometry& g) const override;
+  float mask_cost(FlipMask mask) const override { return options_.weight * tables_.sum(mask); }
   // The same, evaluated directly (no tables).
   float direct(const Joints3& pose, float height_px) const;
   const AnatomyOptions& options() const { return options_; }

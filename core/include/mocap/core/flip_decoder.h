@@ -74,7 +74,9 @@ struct DecoderConfig {
   // image that 2D alone cannot tell apart). This lets a prior that disagrees with the path for
   // several frames correct a sign far from the image plane. Exact: a layer of the search (every
   // previous node seen through any set of such changes), in fixed memory. Infinity: off.
-  float reacquire_nats = std::numeric_limits<float>::infinity();
+  // 128, with the learned prior at weight 32: chosen jointly on training clips (cmu_more, the
+  // split of scripts/prior-weight; scripts/reacquire-sweep), flat from 32 to 1024 within 0.01-0.02.
+  float reacquire_nats = 128.0f;
   // Capacity of one layer (candidates of one frame, or pairs of them for second-order costs).
   int max_layer_nodes = 1 << 16;
   // Depth as a continuous signed quantity per link (depth_model.h): the output depth of every
@@ -105,6 +107,15 @@ class UnaryCost {
   virtual ~UnaryCost() = default;
   // Nats, for a pose in the camera frame (px) with the frame's geometry.
   virtual float cost(const Joints3& pose, const FrameGeometry& g) const = 0;
+  // Costs tabulated per frame (factored_cost.h) score a frame's candidates by their masks
+  // alone, so that the decoder need not build each candidate's pose: prepare(g) once per frame,
+  // then mask_cost(mask) equals cost(pose_from_mask(g, mask, body), g) bit for bit.
+  virtual bool by_mask() const { return false; }
+  virtual void prepare(const FrameGeometry& g) const { (void)g; }
+  virtual float mask_cost(FlipMask mask) const {
+    (void)mask;
+    return 0.0f;
+  }
 };
 
 // One frame's final pose.

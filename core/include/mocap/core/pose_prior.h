@@ -100,8 +100,13 @@ class PosePriorCost final : public UnaryCost {
  public:
   PosePriorCost(const PosePrior& prior, BodyKind body, float weight = 1.0f);
   float cost(const Joints3& pose, const FrameGeometry& g) const override;
+  bool by_mask() const override { return true; }
+  void prepare(const FrameGeometry& g) const override;
+  float mask_cost(FlipMask mask) const override { return weight_ * tables_.sum(mask); }
 
  private:
+  void fill(const FrameGeometry& g) const;
+
   const PosePrior* prior_;
   BodyKind body_;
   float weight_;

@@ -62,7 +62,7 @@ struct BoxConfig {
   // Data files; "" = the installed share/mocapbox/... or, if absent, the source tree's data/.
   std::string skin_model;  // the tracker's skin colour model (default.skin)
   std::string prior;       // the learned pose prior (cmu_pose_prior.bin), weight prior_weight
-  double prior_weight = 8;  // flip accuracy rises from weight 1 to 8 and is flat beyond (eval)
+  double prior_weight = 32;  // chosen with the decoder's re-acquisition on training clips (docs/PRIOR.md)
   bool anatomical_prior = true;
   CameraConfig camera;
   GpioConfig gpio;
