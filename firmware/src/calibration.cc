@@ -31,6 +31,15 @@ float median(std::span<float> v) {
   return v[v.size() / 2];
 }
 
+// Not calibrated: what the decision saw, nothing more.
+Calibration not_calibrated(int held, int window_frames, int first) {
+  Calibration c;
+  c.pose_frames = held;
+  c.window_frames = window_frames;
+  c.first_pose_frame = first;
+  return c;
+}
+
 }  // namespace
 
 bool looks_like_calibration_pose(const Joints2& p, BodyKind body) {
@@ -111,7 +120,7 @@ Calibration calibrate(std::span<const Joints2> window, BodyKind body, double dan
   c.first_pose_frame = first;
   if (held * 10 < n * 6 || first < 0 ||
       static_cast<float>(first) > kLatestStartShare * static_cast<float>(n))
-    return Calibration{false, {}, {}, 0, held, n, first};
+    return not_calibrated(held, n, first);
   measure_lengths();  // over the held frames only
   // Left and right are the same length in the model (anthropometry, and the decoder assumes so).
   auto pair = [&](int a, int b) {
@@ -149,7 +158,7 @@ Calibration calibrate(std::span<const Joints2> window, BodyKind body, double dan
                                                   : y(Joint::head) - y(Joint::waist);
   const double share = body == BodyKind::full ? kHeadToAnkleM / kSubjectHeightM
                                               : static_cast<double>(anthro::kHead + anthro::kTorso);
-  if (!(extent_px > 1.0)) return Calibration{false, {}, {}, 0, held, n, first};
+  if (!(extent_px > 1.0)) return not_calibrated(held, n, first);
   c.metres_per_pixel = dancer_height_m * share / extent_px;
   c.calibrated = true;
   return c;

@@ -14,7 +14,13 @@ namespace mocap::firmware {
 struct Calibration {
   bool calibrated = false;
   LinkLengths lengths{};   // px
-  Joints3 initial_pose{};  // the first frame: camera frame, px, z = 0, links at `lengths`
+  // The first frame: camera frame, px, z = 0, links at `lengths` (zeros until calibrated; `{}`
+  // would leave Eigen's vectors unset).
+  Joints3 initial_pose = [] {
+    Joints3 p;
+    p.fill(Eigen::Vector3f::Zero());
+    return p;
+  }();
   double metres_per_pixel = 0;
   int pose_frames = 0;  // frames of the window held in the calibration pose
   int window_frames = 0;
