@@ -345,7 +345,9 @@ TEST(BoxScenario, SigtermFinishesTheTakeInProgress) {
   EXPECT_TRUE(j["complete"].get<bool>());
   EXPECT_FALSE(j["recovered"].get<bool>());
   EXPECT_EQ(j["stop_reason"], "signal");
-  EXPECT_GT(j["frames"].get<int>(), 30);
+  // More frames than the decoder's lag (10), so the stop flushes the decoder's last frames; not
+  // more: 2 s of the box under qemu on a loaded host gave 21 frames.
+  EXPECT_GT(j["frames"].get<int>(), 10);
   EXPECT_EQ(j["frames_3d"], j["frames"]);
 }
 
