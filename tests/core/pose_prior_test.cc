@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -253,8 +255,8 @@ TEST(PosePriorTrainer, RefusesToBuildWithoutSamples) {
 }
 
 TEST(PosePriorTrainer, ShippedFileIsWhatTheCmuClipsGive) {
-  // The held-out discipline made checkable: the shipped file is exactly the training on
-  // cmu_more (scripts/train-prior's defaults), nothing else.
+  // The held-out discipline made checkable: the shipped file is the training on cmu_more
+  // (scripts/train-prior's defaults), nothing else.
   namespace fs = std::filesystem;
   const fs::path dir = MOCAP_SHARED_DATA_DIR "/mocap/cmu_more";
   std::error_code ec;
@@ -267,7 +269,17 @@ TEST(PosePriorTrainer, ShippedFileIsWhatTheCmuClipsGive) {
   for (const std::string& c : clips) add_clip(trainer, c);
   auto prior = trainer.build();
   ASSERT_TRUE(prior) << prior.error();
-  EXPECT_EQ(prior->serialize(), read_bytes(kShipped));
+  // Bit-identical on x86-64, where the file was made. Elsewhere floating point rounds differently
+  // (aarch64's gcc fuses multiply-adds, for one), a few directions fall into a neighbouring bin, and the costs
+  // move by up to 0.009 nats (measured under qemu-aarch64); leaving out one of the 55 clips moves
+  // them by up to 0.42. So agreement within 0.05 nats still says "these clips, nothing else".
+  EXPECT_EQ(prior->cube().n, shipped().cube().n);
+  const std::vector<float>& made = prior->table();
+  const std::vector<float>& ship = shipped().table();
+  ASSERT_EQ(made.size(), ship.size());
+  float worst = 0;
+  for (std::size_t i = 0; i < made.size(); ++i) worst = std::max(worst, std::abs(made[i] - ship[i]));
+  EXPECT_LT(worst, 0.05f) << "the shipped prior is not what scripts/train-prior gives";
 }
 
 // --- File errors -------------------------------------------------------------------------------
