@@ -31,6 +31,7 @@ namespace mocap {
 namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr double kInfExact = std::numeric_limits<double>::infinity();
 constexpr int kMaxVariable = 8;  // hard bound on |V| (tables and blocks are sized by it)
 constexpr int kMaxPoses = 1 << kMaxLinks;
 constexpr int kMaxUnary = 8;
@@ -112,7 +113,7 @@ struct FlipDecoder::Impl {
   std::int64_t ring_size() const { return static_cast<std::int64_t>(ring.size()); }
 
   DecoderConfig config;
-  int order;
+  int order = 0;
   int links;
   std::unique_ptr<TransitionCost> cost;
   CandidateGenerator generator;
@@ -139,16 +140,17 @@ struct FlipDecoder::Impl {
   std::array<std::vector<float>, kBranchCount> tables;
   std::array<BranchSpan, kBranchCount> spans{};
   std::array<std::array<std::int8_t, kMaxBranchLinks>, kBranchCount> local_parent{};
-  std::vector<std::uint8_t> prev_sub;  // per varying branch and predecessor subset: its index
   std::vector<std::uint32_t> sub_offset;  // per subset and branch: offset in a table row
   // Re-acquisition (config.reacquire_nats finite): every predecessor the transition into the
-  // current layer can name (index mask * block + subset), seen through any set of sign changes
+  // current layer can name (index slot * block + subset), seen through any set of sign changes
   // of links two-state in both frames: its cost, exactly (double: v + C |R| has no rounding for
-  // the costs that occur) and as the float the search adds to, and the actual node behind it.
+  // the costs that occur), and the actual node behind it. A mask's slot is its two-state bits
+  // packed together (bit j: the j-th two-state link of the previous frame), so that each pass
+  // of the transform runs over contiguous blocks.
   bool reacquire = false;
+  std::vector<std::int32_t> reach_slot;  // mask -> slot, for the sub-masks of the two-state links
   std::vector<double> reach_exact;
-  std::vector<float> reach_cost;
-  std::vector<std::int32_t> reach_node;
+  std::vector<double> reach_node;  // a node index (exact in a double), -1 for none
   std::vector<std::int32_t> trace;  // confidence: current ancestor of each candidate
   std::vector<float> trace_cost;
   // Continuous depth: the smoother and its window of observations along the best path.
@@ -160,7 +162,6 @@ struct FlipDecoder::Impl {
 
 FlipDecoder::Impl::Impl(const DecoderConfig& c)
     : config(c),
-      order(0),
       links(link_count(c.body)),
       cost(make_cost(c.cost, CostParams{1.0f / c.fps, c.noise_px, 0.6f, 6.0f})),
       generator(CandidateOptions{c.body, c.joint_limits, c.collisions}),
@@ -196,18 +197,17 @@ FlipDecoder::Impl::Impl(const DecoderConfig& c)
       local_parent[b][i] =
           static_cast<std::int8_t>(parent_link < 0 ? -1 : parent_link - spans[b].first);
     }
-    // Table: [local mask][subset at k][subset at k-1 (second order)].
+    // Table: [local mask][subset at k][second order: the previous node's subset (build_tables)].
     const std::size_t width = std::size_t{1} << c.max_flips_per_transition;
     tables[b].resize((std::size_t{1} << spans[b].count) * width * (order == 2 ? width : 1));
   }
   reacquire = std::isfinite(c.reacquire_nats);
   if (reacquire) {
     const std::size_t n = (std::size_t{1} << links) * static_cast<std::size_t>(block_max);
+    reach_slot.resize(kMaxPoses);
     reach_exact.resize(n);
-    reach_cost.resize(n);
     reach_node.resize(n);
   }
-  prev_sub.resize(std::size_t{kBranchCount} << kMaxVariable);
   sub_offset.resize(std::size_t{kBranchCount} << kMaxVariable);
   trace.reserve(static_cast<std::size_t>(node_cap));
   trace_cost.reserve(static_cast<std::size_t>(node_cap));
@@ -371,19 +371,26 @@ void FlipDecoder::Impl::build_tables(const Layer& cur) {
       const auto full = static_cast<FlipMask>(m << span.first);
       for (int sb = 0; sb < ws; ++sb) {
         const FlipMask m1 = pred_mask(cur, full, sb << cur.in.shift[b]);
+        std::array<float, 1 << kMaxVariable> by_pb{};
         for (int pb = 0; pb < wp; ++pb) {
-          float c;
           if (order == 1) {
             const Layer* ls[3] = {&prev, &cur, nullptr};
             const FlipMask ms[3] = {m1, full, 0};
-            c = branch_window_cost(b, ls, ms, count);
+            by_pb[pb] = branch_window_cost(b, ls, ms, count);
           } else {
             const FlipMask m2 = count ? pred_mask(prev, m1, pb << prev.in.shift[b]) : 0;
             const Layer* ls[3] = {p2, &prev, &cur};
             const FlipMask ms[3] = {m2, m1, full};
-            c = branch_window_cost(b, ls, ms, count);
+            by_pb[pb] = branch_window_cost(b, ls, ms, count);
           }
-          tables[b][table_index(m, sb, pb)] = c;
+        }
+        // A branch whose links changed in the previous transition: its row is laid out by the
+        // previous node's whole subset, so that the search reads it in order (contiguous).
+        float* row = &tables[b][table_index(m, sb, 0)];
+        if (wp == 1) {
+          row[0] = by_pb[0];
+        } else {
+          for (int sp = 0; sp < prev.block; ++sp) row[sp] = by_pb[prev.in.sub(sp, b)];
         }
       }
       if (m == two) break;
@@ -441,43 +448,46 @@ static inline void relax_exact(float value, double exact, std::int32_t index, fl
 void FlipDecoder::Impl::build_reach(const Layer& prev, const Layer& cur) {
   const auto bp = static_cast<std::size_t>(prev.block);
   const unsigned two = prev.g.two_state_mask;
-  for (unsigned m = two;; m = (m - 1) & two) {
-    std::fill_n(&reach_exact[m * bp], bp, static_cast<double>(kInf));
-    std::fill_n(&reach_node[m * bp], bp, -1);
-    if (m == 0) break;
-  }
+  const std::size_t slots = std::size_t{1} << std::popcount(two);
+  // Sub-masks of `two` in increasing order get slots 0, 1, 2, ...: packing the bits keeps order.
+  unsigned m = 0;
+  for (std::size_t q = 0; q < slots; ++q, m = ((m | ~two) + 1) & two)
+    reach_slot[m] = static_cast<std::int32_t>(q);
+  std::fill_n(reach_exact.begin(), slots * bp, kInfExact);
+  std::fill_n(reach_node.begin(), slots * bp, -1.0);
   for (int p = 0; p < prev.poses; ++p) {
-    const std::size_t row = prev.masks[static_cast<std::size_t>(p)] * bp;
+    const std::size_t row =
+        static_cast<std::size_t>(reach_slot[prev.masks[static_cast<std::size_t>(p)]]) * bp;
     for (std::size_t sp = 0; sp < bp; ++sp) {
       const std::size_t node = static_cast<std::size_t>(p) * bp + sp;
       if (!(prev.nodes[node].cost < kInf)) continue;
       reach_exact[row + sp] = prev.nodes[node].cost;
-      reach_node[row + sp] = static_cast<std::int32_t>(node);
+      reach_node[row + sp] = static_cast<double>(node);
     }
   }
   const double c = config.reacquire_nats;
   for (int l = 0; l < links; ++l) {
     if (!(cur.in.same >> l & 1U)) continue;
-    const unsigned bit = 1U << l, rest = two & ~bit;
-    for (unsigned m = rest;; m = (m - 1) & rest) {
-      double* a = &reach_exact[m * bp];
-      double* d = &reach_exact[(m | bit) * bp];
-      std::int32_t* na = &reach_node[m * bp];
-      std::int32_t* nd = &reach_node[(m | bit) * bp];
-      for (std::size_t sp = 0; sp < bp; ++sp) {
-        const double xa = a[sp], xd = d[sp];
-        const std::int32_t ia = na[sp], id = nd[sp];
+    // Link l is slot bit j: the pairs (q, q + 2^j) are two runs of 2^j * bp entries apart.
+    const std::size_t run = (std::size_t{1} << std::popcount(two & ((1U << l) - 1))) * bp;
+    for (std::size_t base = 0; base < slots * bp; base += 2 * run) {
+      double* a = &reach_exact[base];
+      double* d = a + run;
+      double* na = &reach_node[base];
+      double* nd = na + run;
+      // Lowest (cost, node) first. Unreached entries are (inf, -1), so a tie between two of
+      // them changes nothing. Branch-free, on 64-bit lanes only: the loop vectorizes.
+      for (std::size_t i = 0; i < run; ++i) {
+        const double xa = a[i], xd = d[i], ia = na[i], id = nd[i];
         const double ya = xd + c, yd = xa + c;
-        if (ya < xa || (ya == xa && ya < kInf && id < ia)) a[sp] = ya, na[sp] = id;
-        if (yd < xd || (yd == xd && yd < kInf && ia < id)) d[sp] = yd, nd[sp] = ia;
+        const bool ta = (ya < xa) | ((ya == xa) & (id < ia));
+        const bool td = (yd < xd) | ((yd == xd) & (ia < id));
+        a[i] = ta ? ya : xa;
+        na[i] = ta ? id : ia;
+        d[i] = td ? yd : xd;
+        nd[i] = td ? ia : id;
       }
-      if (m == 0) break;
     }
-  }
-  for (unsigned m = two;; m = (m - 1) & two) {
-    for (std::size_t sp = 0; sp < bp; ++sp)
-      reach_cost[m * bp + sp] = static_cast<float>(reach_exact[m * bp + sp]);
-    if (m == 0) break;
   }
 }
 
@@ -514,12 +524,6 @@ void FlipDecoder::Impl::score_fast(Layer& cur) {
   while (fixed + varying < kBranchCount && branches[fixed + varying] >= 0) ++varying;
   const int bp = prev.block;
   const int n_sub = 1 << cur.in.count;
-  // For the branches whose term depends on the predecessor node: where each predecessor subset
-  // sits in their table rows.
-  for (int i = 0; i < varying; ++i)
-    for (int sp = 0; sp < bp; ++sp)
-      prev_sub[static_cast<std::size_t>(i * bp + sp)] =
-          static_cast<std::uint8_t>(prev.in.sub(sp, branches[fixed + i]));
   // Table rows without multiplications in the loops: a pose's row start per branch, and per
   // subset each branch's offset within it.
   const std::size_t width = std::size_t{1} << config.max_flips_per_transition;
@@ -539,14 +543,14 @@ void FlipDecoder::Impl::score_fast(Layer& cur) {
     }
     // First order: one node per pose, best over every subset. Second order: one node per subset.
     float best1 = kInf;
-    double best1_exact = kInf;
+    double best1_exact = kInfExact;
     std::int32_t best1_index = -1;
     for (int s = 0; s < n_sub; ++s) {
       const FlipMask named = pred_mask(cur, mask, s);
-      // The predecessor's row: its mask in the re-acquisition layer, or its pose index.
-      const int q = reacquire ? static_cast<int>(named) : find_pose(named);
+      // The predecessor's row: its slot in the re-acquisition layer, or its pose index.
+      const int q = reacquire ? reach_slot[named] : find_pose(named);
       float best = kInf;
-      double best_exact = kInf;
+      double best_exact = kInfExact;
       std::int32_t best_index = -1;
       if (q >= 0) {
         const std::uint32_t* offset = &sub_offset[static_cast<std::size_t>(s * kBranchCount)];
@@ -559,20 +563,16 @@ void FlipDecoder::Impl::score_fast(Layer& cur) {
           const int b = branches[fixed + i];
           rows[i] = pose_rows[b] + offset[b];
         }
-        const std::uint8_t* sub0 = &prev_sub[0];
-        const std::uint8_t* sub1 = &prev_sub[static_cast<std::size_t>(bp)];
+        // Each subset's sum in the branch order that the exhaustive decoder adds in. The
+        // varying branches' rows are laid out by predecessor subset (build_tables).
         if (varying == 0) {
           for (int sp = 0; sp < bp; ++sp) t[sp] = base;
         } else if (varying == 1) {
-          for (int sp = 0; sp < bp; ++sp) t[sp] = base + rows[0][sub0[sp]];
-        } else if (varying == 2) {
-          for (int sp = 0; sp < bp; ++sp) t[sp] = (base + rows[0][sub0[sp]]) + rows[1][sub1[sp]];
+          for (int sp = 0; sp < bp; ++sp) t[sp] = base + rows[0][sp];
         } else {
-          for (int sp = 0; sp < bp; ++sp) {
-            float v = base;
-            for (int i = 0; i < varying; ++i) v += rows[i][prev_sub[static_cast<std::size_t>(i * bp + sp)]];
-            t[sp] = v;
-          }
+          for (int sp = 0; sp < bp; ++sp) t[sp] = (base + rows[0][sp]) + rows[1][sp];
+          for (int i = 2; i < varying; ++i)
+            for (int sp = 0; sp < bp; ++sp) t[sp] += rows[i][sp];
         }
         const auto row = static_cast<std::size_t>(q) * static_cast<std::size_t>(bp);
         if (!reacquire) {
@@ -586,9 +586,19 @@ void FlipDecoder::Impl::score_fast(Layer& cur) {
           }
           if (arg >= 0) best_index = static_cast<std::int32_t>(row) + arg;
         } else {
-          for (int sp = 0; sp < bp; ++sp)
-            relax_exact(reach_cost[row + sp] + t[sp], reach_exact[row + sp], reach_node[row + sp],
-                        best, best_exact, best_index);
+          // The lowest total first (branch-free), then the tie-break among the entries that
+          // reach it, in the order relax_exact() gives.
+          const double* exact = &reach_exact[row];
+          float low = kInf;
+          for (int sp = 0; sp < bp; ++sp) {
+            t[sp] += static_cast<float>(exact[sp]);
+            low = std::min(low, t[sp]);
+          }
+          if (low < kInf)
+            for (int sp = 0; sp < bp; ++sp)
+              if (t[sp] == low)
+                relax_exact(low, exact[sp], static_cast<std::int32_t>(reach_node[row + sp]), best,
+                            best_exact, best_index);
         }
         stats.transitions += bp;
       }
@@ -610,7 +620,7 @@ void FlipDecoder::Impl::score_exhaustive(Layer& cur) {
   const int count = window(cur, p1, p2);
   const Layer& prev = *p1;
   const int n_sub = order == 2 ? 1 << cur.in.count : 1;
-  const std::int32_t prev_nodes = static_cast<std::int32_t>(prev.nodes.size());
+  const auto prev_nodes = static_cast<std::int32_t>(prev.nodes.size());
   std::array<int, kBranchCount> branches{};
   sum_order(cur, branches);
   const auto variable = cur.in.bits[(1 << cur.in.count) - 1];
@@ -635,7 +645,7 @@ void FlipDecoder::Impl::score_exhaustive(Layer& cur) {
     const FlipMask mask = cur.masks[p];
     for (int s = 0; s < n_sub; ++s) {
       float best = kInf;
-      double best_exact = kInf;
+      double best_exact = kInfExact;
       std::int32_t best_index = -1;
       if (!reacquire) {
         for (std::int32_t pi = 0; pi < prev_nodes; ++pi) {  // every node of the previous layer

@@ -283,7 +283,7 @@ Result<PosePrior> PosePrior::parse(std::span<const std::uint8_t> bytes) {
     return Error{"pose prior: corrupt (checksum mismatch)"};
   std::vector<float> table(values);
   for (std::size_t i = 0; i < values; ++i) {
-    const float v = read_le<float>(bytes, kHeaderBytes + 4 * i);
+    const auto v = read_le<float>(bytes, kHeaderBytes + 4 * i);
     if (!(v >= kMinValue && v <= kMaxValue))
       return Error{"pose prior: value " + std::to_string(i) + " out of range"};
     table[i] = v;

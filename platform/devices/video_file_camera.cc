@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include <opencv2/videoio.hpp>
+#include <opencv2/videoio/registry.hpp>
 
 namespace mocap::platform {
 namespace {
@@ -79,8 +80,12 @@ Result<std::unique_ptr<VideoFileCamera>> open_video_file(const std::string& path
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return Error{path + ": no such video file"};
   cv::VideoCapture capture;
+  // FFmpeg decodes every format the box and `mocap render` write. Left to choose (CAP_ANY),
+  // OpenCV also tries its camera backends on a file it cannot read: gPhoto2 then scans USB for
+  // cameras (half a second, and a leak inside libgphoto2 that the ASan suite reports).
+  const int api = cv::videoio_registry::hasBackend(cv::CAP_FFMPEG) ? cv::CAP_FFMPEG : cv::CAP_ANY;
   try {
-    capture.open(path, cv::CAP_ANY);
+    capture.open(path, api);
   } catch (const cv::Exception& e) {
     return Error{path + ": OpenCV cannot open it: " + e.what()};
   }

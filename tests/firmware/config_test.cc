@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "box_test_support.h"
 
 namespace mocap::firmware {
@@ -55,7 +57,13 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{R"({"take": {"flush_interval_s": 5}})", "take.flush_interval_s: must be between"},
         BadCase{R"({"take": 3})", "take: must be an object"},
         BadCase{R"([1, 2])", "expected a JSON object"},
-        BadCase{R"({"camera": )", "not valid JSON"}));
+        BadCase{R"({"camera": )", "not valid JSON"}),
+    // Named by position: the default names print the pointers' bytes, which change from one
+    // process to the next with address randomisation (CTest lists the tests in one process and
+    // runs each in another).
+    [](const ::testing::TestParamInfo<BadCase>& param) {
+      return "case" + std::to_string(param.index);
+    });
 
 TEST(Config, MissingFileIsNamed) {
   auto c = load_config("/no/such/mocapbox.conf");

@@ -87,7 +87,7 @@ DancerRenderer::DancerRenderer(int width, int height, const Appearance& look, bo
   out_ = background_.clone();
   labels_ = cv::Mat(height, width, CV_8UC1, cv::Scalar(0));
   parts_ = cv::Mat(height, width, CV_8UC1, cv::Scalar(kNoPart));
-  depth_ = cv::Mat(height, width, CV_32FC1, cv::Scalar(-std::numeric_limits<float>::infinity()));
+  depth_ = cv::Mat(height, width, CV_32FC1, cv::Scalar(-std::numeric_limits<double>::infinity()));
 }
 
 void DancerRenderer::render(const Joints3& pose, float body_height_px) {

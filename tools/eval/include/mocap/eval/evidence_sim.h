@@ -30,15 +30,15 @@ class OcclusionSimulator {
   OcclusionSimulator(BodyKind body, const EvidenceSimOptions& options);
 
   // Cues for one frame: the order from `truth` (camera frame px), the image points from
-  // `observed` (what the tracker sees, px).
-  ImageEvidence frame(const Joints3& truth, const Joints2& observed);
+  // `px` (what the tracker sees).
+  ImageEvidence frame(const Joints3& truth, const Joints2& px);
 
   std::int64_t frames() const { return frames_; }
   std::int64_t cues() const { return cues_; }
   std::int64_t reversed() const { return reversed_; }
 
  private:
-  void add(ImageEvidence& e, const Joints3& truth, int a, int b, const Eigen::Vector2f& at);
+  void add(ImageEvidence& e, const Joints3& truth, int a, int b, const Eigen::Vector2f& point);
 
   BodyKind body_;
   EvidenceSimOptions options_;

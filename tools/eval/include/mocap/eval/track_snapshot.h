@@ -11,7 +11,7 @@
 
 namespace mocap::eval {
 
-void draw_tracking(cv::Mat& bgr, const tracking::Tracker& tracker, const tracking::TrackedFrame& frame);
+void draw_tracking(cv::Mat& img, const tracking::Tracker& tracker, const tracking::TrackedFrame& frame);
 // Writes the drawn frame as PNG. Errors: cannot write.
 Status write_track_snapshot(const std::string& path, const cv::Mat& bgr,
                             const tracking::Tracker& tracker, const tracking::TrackedFrame& frame);
