@@ -31,7 +31,35 @@ namespace mocap {
 namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
-constexpr double kInfExact = std::numeric_limits<double>::infinity();
+
+// Re-acquisition keys. A predecessor's cost (in steps of 2^-16 nats; layers are kept with their
+// cheapest node at 0, and costs past 2^21 nats are clamped there, far beyond any that can win)
+// and its node index, packed into one integer: the lowest key is the cheapest predecessor, ties
+// to the lowest index, and re-acquiring a link adds its cost to the cost bits alone. Both
+// decoders compare these keys, so they break ties alike; the transform becomes plain integer
+// minimums.
+namespace reach_key {
+constexpr int kNodeBits = 24;  // node indices below 2^24 (max_layer_nodes is checked)
+constexpr double kScale = 65536.0;
+constexpr float kMaxCost = 2097152.0f;       // 2^21 nats
+constexpr float kMaxReacquire = 16384.0f;    // 2^14 nats: dearer is never taken anyway
+constexpr std::int64_t kNone = std::int64_t{1} << 62;  // + 14 re-acquisitions stays < 2^63
+inline std::int64_t make(float cost, std::int32_t node) {
+  const auto q = static_cast<std::int64_t>(std::llround(static_cast<double>(std::min(cost, kMaxCost)) * kScale));
+  return q << kNodeBits | node;
+}
+inline std::int64_t step(float nats) {
+  return static_cast<std::int64_t>(std::llround(static_cast<double>(std::min(nats, kMaxReacquire)) * kScale))
+         << kNodeBits;
+}
+inline float cost(std::int64_t key) {
+  return key >= kNone ? std::numeric_limits<float>::infinity()
+                      : static_cast<float>(static_cast<double>(key >> kNodeBits) / kScale);
+}
+inline std::int32_t node(std::int64_t key) {
+  return key >= kNone ? -1 : static_cast<std::int32_t>(key & ((std::int64_t{1} << kNodeBits) - 1));
+}
+}  // namespace reach_key
 constexpr int kMaxVariable = 8;  // hard bound on |V| (tables and blocks are sized by it)
 constexpr int kMaxPoses = 1 << kMaxLinks;
 constexpr int kMaxUnary = 8;
@@ -149,8 +177,9 @@ struct FlipDecoder::Impl {
   // of the transform runs over contiguous blocks.
   bool reacquire = false;
   std::vector<std::int32_t> reach_slot;  // mask -> slot, for the sub-masks of the two-state links
-  std::vector<double> reach_exact;
-  std::vector<double> reach_node;  // a node index (exact in a double), -1 for none
+  std::vector<std::int64_t> reach_keys;  // reach_key: cost and node, kNone for none
+  std::vector<float> reach_cost;  // the cost of each key, as the search adds it up
+  std::int64_t reacquire_step = 0;   // reach_key::step(reacquire_nats)
   std::vector<std::int32_t> trace;  // confidence: current ancestor of each candidate
   std::vector<float> trace_cost;
   // Continuous depth: the smoother and its window of observations along the best path.
@@ -205,8 +234,10 @@ FlipDecoder::Impl::Impl(const DecoderConfig& c)
   if (reacquire) {
     const std::size_t n = (std::size_t{1} << links) * static_cast<std::size_t>(block_max);
     reach_slot.resize(kMaxPoses);
-    reach_exact.resize(n);
-    reach_node.resize(n);
+    MOCAP_CHECK(node_cap < (1 << reach_key::kNodeBits), "max_layer_nodes must be < 2^24");
+    reach_keys.resize(n);
+    reach_cost.resize(n);
+    reacquire_step = reach_key::step(c.reacquire_nats);
   }
   sub_offset.resize(std::size_t{kBranchCount} << kMaxVariable);
   trace.reserve(static_cast<std::size_t>(node_cap));
@@ -427,16 +458,13 @@ static inline void relax(float value, std::int32_t index, float& best, std::int3
   }
 }
 
-// With re-acquisition, ties in the total go to the predecessor whose own cost (exact) is lower,
-// then to the lowest index: the order that taking the best predecessor of each named one first
-// (the fast decoder) and comparing every pair at once (the exhaustive one) both give.
-static inline void relax_exact(float value, double exact, std::int32_t index, float& best,
-                               double& best_exact, std::int32_t& best_index) {
-  if (value < best || (value == best && value < kInf &&
-                       (exact < best_exact || (exact == best_exact && index < best_index)))) {
+// With re-acquisition, ties in the total go to the lower key (the predecessor whose own cost is
+// lower, then the lowest index): the order that taking the best predecessor of each named one
+// first (the fast decoder) and comparing every pair at once (the exhaustive one) both give.
+static inline void relax_key(float value, std::int64_t key, float& best, std::int64_t& best_key) {
+  if (value < best || (value == best && value < kInf && key < best_key)) {
     best = value;
-    best_exact = exact;
-    best_index = index;
+    best_key = key;
   }
 }
 
@@ -453,42 +481,32 @@ void FlipDecoder::Impl::build_reach(const Layer& prev, const Layer& cur) {
   unsigned m = 0;
   for (std::size_t q = 0; q < slots; ++q, m = ((m | ~two) + 1) & two)
     reach_slot[m] = static_cast<std::int32_t>(q);
-  std::fill_n(reach_exact.begin(), slots * bp, kInfExact);
-  std::fill_n(reach_node.begin(), slots * bp, -1.0);
+  std::fill_n(reach_keys.begin(), slots * bp, reach_key::kNone);
   for (int p = 0; p < prev.poses; ++p) {
     const std::size_t row =
         static_cast<std::size_t>(reach_slot[prev.masks[static_cast<std::size_t>(p)]]) * bp;
     for (std::size_t sp = 0; sp < bp; ++sp) {
       const std::size_t node = static_cast<std::size_t>(p) * bp + sp;
       if (!(prev.nodes[node].cost < kInf)) continue;
-      reach_exact[row + sp] = prev.nodes[node].cost;
-      reach_node[row + sp] = static_cast<double>(node);
+      reach_keys[row + sp] = reach_key::make(prev.nodes[node].cost, static_cast<std::int32_t>(node));
     }
   }
-  const double c = config.reacquire_nats;
+  const std::int64_t c = reacquire_step;
   for (int l = 0; l < links; ++l) {
     if (!(cur.in.same >> l & 1U)) continue;
     // Link l is slot bit j: the pairs (q, q + 2^j) are two runs of 2^j * bp entries apart.
     const std::size_t run = (std::size_t{1} << std::popcount(two & ((1U << l) - 1))) * bp;
     for (std::size_t base = 0; base < slots * bp; base += 2 * run) {
-      double* a = &reach_exact[base];
-      double* d = a + run;
-      double* na = &reach_node[base];
-      double* nd = na + run;
-      // Lowest (cost, node) first. Unreached entries are (inf, -1), so a tie between two of
-      // them changes nothing. Branch-free, on 64-bit lanes only: the loop vectorizes.
+      std::int64_t* a = &reach_keys[base];
+      std::int64_t* d = a + run;
       for (std::size_t i = 0; i < run; ++i) {
-        const double xa = a[i], xd = d[i], ia = na[i], id = nd[i];
-        const double ya = xd + c, yd = xa + c;
-        const bool ta = (ya < xa) | ((ya == xa) & (id < ia));
-        const bool td = (yd < xd) | ((yd == xd) & (ia < id));
-        a[i] = ta ? ya : xa;
-        na[i] = ta ? id : ia;
-        d[i] = td ? yd : xd;
-        nd[i] = td ? ia : id;
+        const std::int64_t xa = a[i], xd = d[i];
+        a[i] = std::min(xa, xd + c);
+        d[i] = std::min(xd, xa + c);
       }
     }
   }
+  for (std::size_t i = 0; i < slots * bp; ++i) reach_cost[i] = reach_key::cost(reach_keys[i]);
 }
 
 // Branches in the order their costs are added up, in both decoders (so that both get the same
@@ -543,14 +561,14 @@ void FlipDecoder::Impl::score_fast(Layer& cur) {
     }
     // First order: one node per pose, best over every subset. Second order: one node per subset.
     float best1 = kInf;
-    double best1_exact = kInfExact;
+    std::int64_t best1_key = reach_key::kNone;
     std::int32_t best1_index = -1;
     for (int s = 0; s < n_sub; ++s) {
       const FlipMask named = pred_mask(cur, mask, s);
       // The predecessor's row: its slot in the re-acquisition layer, or its pose index.
       const int q = reacquire ? reach_slot[named] : find_pose(named);
       float best = kInf;
-      double best_exact = kInfExact;
+      std::int64_t best_key = reach_key::kNone;
       std::int32_t best_index = -1;
       if (q >= 0) {
         const std::uint32_t* offset = &sub_offset[static_cast<std::size_t>(s * kBranchCount)];
@@ -587,25 +605,26 @@ void FlipDecoder::Impl::score_fast(Layer& cur) {
           if (arg >= 0) best_index = static_cast<std::int32_t>(row) + arg;
         } else {
           // The lowest total first (branch-free), then the tie-break among the entries that
-          // reach it, in the order relax_exact() gives.
-          const double* exact = &reach_exact[row];
+          // reach it, in the order relax_key() gives.
+          const float* reached = &reach_cost[row];
           float low = kInf;
           for (int sp = 0; sp < bp; ++sp) {
-            t[sp] += static_cast<float>(exact[sp]);
+            t[sp] += reached[sp];
             low = std::min(low, t[sp]);
           }
-          if (low < kInf)
+          if (low < kInf) {
             for (int sp = 0; sp < bp; ++sp)
-              if (t[sp] == low)
-                relax_exact(low, exact[sp], static_cast<std::int32_t>(reach_node[row + sp]), best,
-                            best_exact, best_index);
+              if (t[sp] == low) relax_key(low, reach_keys[row + sp], best, best_key);
+            best_index = reach_key::node(best_key);
+          }
         }
         stats.transitions += bp;
       }
       if (order == 2) {
         cur.nodes.push_back({best + cur.unary[p], best_index});
       } else if (reacquire) {
-        relax_exact(best, best_exact, best_index, best1, best1_exact, best1_index);
+        relax_key(best, best_key, best1, best1_key);
+        best1_index = reach_key::node(best1_key);
       } else {
         relax(best, best_index, best1, best1_index);
       }
@@ -645,7 +664,7 @@ void FlipDecoder::Impl::score_exhaustive(Layer& cur) {
     const FlipMask mask = cur.masks[p];
     for (int s = 0; s < n_sub; ++s) {
       float best = kInf;
-      double best_exact = kInfExact;
+      std::int64_t best_key = reach_key::kNone;
       std::int32_t best_index = -1;
       if (!reacquire) {
         for (std::int32_t pi = 0; pi < prev_nodes; ++pi) {  // every node of the previous layer
@@ -680,12 +699,12 @@ void FlipDecoder::Impl::score_exhaustive(Layer& cur) {
             const float t = t_of[static_cast<std::size_t>(pi % prev.block)];
             const unsigned changed = m1 ^ named;
             if ((changed & ~static_cast<unsigned>(cur.in.same)) != 0) continue;
-            double exact = v;
-            for (int l = 0; l < links; ++l)
-              if (changed >> l & 1U) exact += config.reacquire_nats;
-            relax_exact(static_cast<float>(exact) + t, exact, pi, best, best_exact, best_index);
+            const std::int64_t key =
+                reach_key::make(v, pi) + std::popcount(changed) * reacquire_step;
+            relax_key(reach_key::cost(key) + t, key, best, best_key);
           }
         }
+        best_index = reach_key::node(best_key);
       }
       cur.nodes.push_back({best + cur.unary[p], best_index});
     }
@@ -711,6 +730,12 @@ void FlipDecoder::Impl::push_frame(const Joints2& px, const ImageEvidence* evide
       score_exhaustive(cur);
     }
   }
+  // Costs relative to the layer's cheapest node: sums over a long take would otherwise grow
+  // until float steps swamp one frame's costs (and the re-acquisition keys need them bounded).
+  float lowest = kInf;
+  for (const Node& n : cur.nodes) lowest = std::min(lowest, n.cost);
+  if (lowest < kInf)
+    for (Node& n : cur.nodes) n.cost -= lowest;
   stats.nodes += static_cast<std::int64_t>(cur.nodes.size());
   ++stats.frames;
   ++pushed;
