@@ -33,12 +33,6 @@ std::size_t lines(const std::filesystem::path& p) {
 }
 
 TEST(ProcessCommand, TracksARenderedVideoIntoATakeWithEveryFrame) {
-#ifdef MOCAP_CROSS_BUILD
-  // Open defect, found 2026-12-17: under qemu-aarch64 the tracker loses the dancer in this video
-  // (57 px mean error, no calibration) where x86-64 gets 6.4 px; the tracker's own suites pass
-  // there, so the cause is between rendering, MJPG and decoding. docs/RELIABILITY.md, Findings.
-  GTEST_SKIP() << "open defect on aarch64: mocap process loses the dancer in a rendered video";
-#endif
   const auto dir = scratch_dir();
   const auto video = dir / "clip.avi", truth = dir / "clip.csv", hall = dir / "hall.png";
   // 1 s in the calibration pose, then 1 s of the dance.

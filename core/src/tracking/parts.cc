@@ -252,11 +252,32 @@ void PartTracker::find_lost_skin(const BlobLabeller& skin, const std::array<bool
     has_seen_[static_cast<std::size_t>(index(p))] = true;
     used[static_cast<std::size_t>(b)] = true;
   };
+  // A blob is taken for a part found anew when it is clearly more than noise: three times the
+  // noise floor at once, or above the floor and held in place for confirm_frames frames. The
+  // size test alone lost feet: a foot's visible skin at 640x480 is 25-55 cells, and the one in
+  // shade sat at 25-34 in every frame of a rendered take, just under the 36-cell limit. Whether
+  // it was ever found hung on one knife-edge cell (background difference 37-38 against a
+  // threshold of 36) that, through the 3x3 opening, joined the foot's two halves in one frame:
+  // x86's decode had that frame (40 cells), aarch64's, 2 grey levels greener, did not, and the
+  // foot stayed lost (57 px instead of 7.6 px; docs/RELIABILITY.md). Persistence does not hang
+  // on a grey level: a foot is where it was last frame, a speck of noise is not. Only for parts
+  // that are lost (no place to look for them): one predicted a moment ago comes back through
+  // its gate or as a clear blob, not from a small one elsewhere (a shin above the hem, held in
+  // place too, took a briefly hidden foot).
+  std::array<bool, 64> confirmed{};
+  follow_unclaimed(skin, used, confirmed);
   const int min_part = 3 * options_.min_blob_cells;
+  const auto big_enough = [&](int b, bool for_lost_parts) {
+    return skin.blob(b).moments.n >= min_part ||
+           (for_lost_parts && confirmed[static_cast<std::size_t>(b)]);
+  };
+  const auto is_lost = [&](Part p) {
+    return parts_[static_cast<std::size_t>(index(p))].status == PartStatus::lost;
+  };
   if (lost(Part::head)) {
     int pick = -1;
     for (int b = 0; b < nblobs; ++b) {
-      if (used[static_cast<std::size_t>(b)] || skin.blob(b).moments.n < min_part) continue;
+      if (used[static_cast<std::size_t>(b)] || !big_enough(b, is_lost(Part::head))) continue;
       const Ellipse e = ellipse_of(skin.blob(b).moments);
       if (aspect(e) > options_.head_max_aspect) continue;
       if (have_belt && e.centre.y() > waist.y() - 20.0f) continue;
@@ -284,9 +305,10 @@ void PartTracker::find_lost_skin(const BlobLabeller& skin, const std::array<bool
   const auto pair_up = [&](Part left, Part right, bool feet) {
     const bool need_l = lost(left), need_r = lost(right);
     if (!need_l && !need_r) return;
+    const bool all_lost = (!need_l || is_lost(left)) && (!need_r || is_lost(right));
     int c[2] = {-1, -1};
     for (int b = 0; b < nblobs; ++b) {
-      if (used[static_cast<std::size_t>(b)] || skin.blob(b).moments.n < min_part) continue;
+      if (used[static_cast<std::size_t>(b)] || !big_enough(b, all_lost)) continue;
       const Ellipse e = ellipse_of(skin.blob(b).moments);
       if (in_feet_zone(e) != feet) continue;
       // A hand is within an arm's reach of the neck (about 1.3 face-to-belt lengths).
@@ -316,6 +338,27 @@ void PartTracker::find_lost_skin(const BlobLabeller& skin, const std::array<bool
   };
   pair_up(Part::left_hand, Part::right_hand, false);
   if (full) pair_up(Part::left_foot, Part::right_foot, true);
+}
+
+void PartTracker::follow_unclaimed(const BlobLabeller& skin, const std::array<bool, 64>& used,
+                                   std::array<bool, 64>& confirmed) {
+  const int nblobs = std::min(skin.blob_count(), kMaxBlobsSeen);
+  const float near2 = options_.motion_px * options_.motion_px;
+  std::array<Unclaimed, kMaxUnclaimed> now{};
+  int count = 0;
+  for (int b = 0; b < nblobs && count < kMaxUnclaimed; ++b) {
+    if (used[static_cast<std::size_t>(b)]) continue;
+    Unclaimed u{ellipse_of(skin.blob(b).moments).centre, 1};
+    for (int i = 0; i < unclaimed_count_; ++i) {
+      const Unclaimed& last = unclaimed_[static_cast<std::size_t>(i)];
+      if ((last.centre - u.centre).squaredNorm() < near2)
+        u.frames = std::max(u.frames, std::min(last.frames + 1, options_.confirm_frames));
+    }
+    confirmed[static_cast<std::size_t>(b)] = u.frames >= options_.confirm_frames;
+    now[static_cast<std::size_t>(count++)] = u;
+  }
+  unclaimed_ = now;
+  unclaimed_count_ = count;
 }
 
 void PartTracker::finish(Part p, const Moments* m, bool merged) {

@@ -50,6 +50,11 @@ struct PartOptions {
   int max_predicted_frames = 12; // then a hand or foot is lost
   int max_predicted_body_frames = 90;  // the face and belt rarely vanish for long: hold them
   float head_max_aspect = 3.5f;  // major/minor spread ratio of a face when found anew
+  // A part is found anew from a blob of at least 3 x min_blob_cells cells at once, or from a
+  // smaller one (above the noise floor) that has stayed in place for this many frames in a row:
+  // small parts (feet) straddle the size limit, and a colour shift of a grey level or two moves
+  // their blobs across it.
+  int confirm_frames = 2;
 };
 
 // Per-frame bookkeeping; fixed memory.
@@ -71,6 +76,10 @@ class PartTracker {
   void find_lost_skin(const BlobLabeller& skin, const std::array<bool, 64>& used);
   void track_belt(const BlobLabeller& gold);
   void finish(Part p, const Moments* m, bool merged);
+  // Follows this frame's unclaimed blobs from the last frame's (same place: within motion_px)
+  // and marks in `confirmed` those held for confirm_frames frames.
+  void follow_unclaimed(const BlobLabeller& skin, const std::array<bool, 64>& used,
+                        std::array<bool, 64>& confirmed);
   void add_cues(const std::array<Eigen::Vector2f, 4>* torso_quad, ImageEvidence& evidence);
 
   PartOptions options_;
@@ -80,6 +89,15 @@ class PartTracker {
   std::array<std::int8_t, kPartCount> merged_with_{};
   std::array<std::int16_t, kPartCount> split_blob_{};  // the shared blob a merged part came from
   float torso_ref_ = 0;  // usual face-to-belt distance, px
+  // Unclaimed blobs of the last frame and for how many frames each has been in place. Bounded on
+  // purpose: blobs come largest first, so only the smallest (noise) go unremembered.
+  struct Unclaimed {
+    Eigen::Vector2f centre{0, 0};
+    int frames = 0;
+  };
+  static constexpr int kMaxUnclaimed = 16;
+  std::array<Unclaimed, kMaxUnclaimed> unclaimed_{};
+  int unclaimed_count_ = 0;
 };
 
 // Body-model link that a part's depth stands for in cues (forearm for a hand blob).
