@@ -5,6 +5,7 @@
 // and the joints must stay near the truth whatever the shift.
 #include <array>
 #include <fstream>
+#include <ostream>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -23,6 +24,8 @@ namespace {
 struct Shift {
   int b, g, r;
 };
+// Names the test by its shift (B1G2R0) instead of its bytes.
+void PrintTo(const Shift& s, std::ostream* os) { *os << 'B' << s.b << 'G' << s.g << 'R' << s.r; }
 
 class ColourShift : public ::testing::TestWithParam<Shift> {};
 
@@ -97,7 +100,7 @@ TEST_P(ColourShift, EveryPartIsFoundAndTheJointsStayNearTheTruth) {
   for (Part p : {Part::left_foot, Part::right_foot})
     EXPECT_EQ(first_lost[index(p)], -1) << part_name(p) << " still lost at that frame";
   EXPECT_EQ(found, frames - settle) << "frames with every part found";
-  EXPECT_LT(error / joints, 8.0);  // measured 4.0-4.3 px at every shift here
+  EXPECT_LT(error / joints, 8.0);  // measured 4.3-4.4 px at every shift (134 px before the fix: feet lost)
   std::printf("shift %+d %+d %+d: every part found in %d of %d frames, mean %.2f px\n", shift.b,
               shift.g, shift.r, found, frames - settle, error / joints);
 }
