@@ -91,9 +91,6 @@ target_compile_definitions(mocap_firmware_tests PRIVATE MOCAP_BOX_COMMAND="${MOC
                            MOCAP_CLI_COMMAND="${MOCAP_TARGET_LAUNCHER}$<TARGET_FILE:mocap>"
                            MOCAP_FIRMWARE_DIR="${PROJECT_SOURCE_DIR}/firmware")
 add_dependencies(mocap_firmware_tests mocapbox mocap)
-if(CMAKE_CROSSCOMPILING)  # a test that skips there names its open defect
-  target_compile_definitions(mocap_firmware_tests PRIVATE MOCAP_CROSS_BUILD=1)
-endif()
 mocap_test_suite(mocap_box_alloc_tests firmware_alloc mocap_firmware_sim mocap_eval)
 target_compile_definitions(mocap_box_alloc_tests PRIVATE MOCAP_BOX_COMMAND="${MOCAP_TARGET_LAUNCHER}$<TARGET_FILE:mocapbox>")
 
