@@ -70,6 +70,17 @@ int run_board(const mocap::firmware::BoxConfig& config) {
   firmware::BoxDevices devices;
   devices.camera = camera ? camera->get() : nullptr;
   devices.camera_error = camera ? "" : camera.error();
+  // No camera yet (the service may start before the camera is probed, or the cable is seated
+  // after power-on): the box looks again every camera.retry_interval_s.
+  std::unique_ptr<platform::Camera> late_camera;
+  if (!camera)
+    devices.find_camera = [&late_camera, co]() -> Result<platform::Camera*> {
+      late_camera.reset();  // libcamera allows one camera manager at a time
+      auto found = platform::open_libcamera(co);
+      if (!found) return Error{found.error()};
+      late_camera = std::move(*found);
+      return late_camera.get();
+    };
   devices.gpio = gpio->get();
   devices.clock = &clock;
   devices.joints = joints->get();

@@ -23,6 +23,7 @@ namespace {
 std::atomic<bool> g_stop_requested{false};
 
 constexpr std::int64_t kFrameWaitNs = 100 * platform::kNsPerMs;
+constexpr std::int64_t kNoCameraWaitNs = 100 * platform::kNsPerMs;
 // A dancer counts as tracked for this long after the last frame that found one.
 constexpr std::int64_t kFoundHoldNs = 500 * platform::kNsPerMs;
 
@@ -77,7 +78,8 @@ void Box::set_state_logged() {
 
 int Box::run() {
   // The flag is not cleared here: a SIGTERM that arrives while the box is still loading its models
-  // must stop it too. It is consumed when run() returns, so a box run again in-process starts clean.
+  // must stop it too. It is consumed when run() returns, so a box run again in-process starts
+  // clean.
   start_ns_ = devices_.clock->now_ns();
   wall_start_ms_ = std::chrono::duration_cast<std::chrono::milliseconds>(
                        std::chrono::system_clock::now().time_since_epoch())
@@ -113,8 +115,10 @@ int Box::run() {
     platform::FrameWait wait = platform::FrameWait::lost;
     if (devices_.camera)  // paces the loop, also once lost (it waits, or moves simulated time)
       wait = devices_.camera->next_frame(frame, kFrameWaitNs);
-    else  // no camera at all (board): nothing else paces the loop
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    else if (hooks_.wait_without_camera)  // no camera at all: nothing else paces the loop
+      hooks_.wait_without_camera(kNoCameraWaitNs);
+    else
+      std::this_thread::sleep_for(std::chrono::nanoseconds(kNoCameraWaitNs));
     now = devices_.clock->now_ns();
     read_buttons(now);
     perform(machine_.tick(now), now, "shutdown");
@@ -140,6 +144,9 @@ int Box::run() {
     } else if (devices_.camera && config_.camera.retry_interval_s > 0 &&
                now >= next_camera_retry_ns_) {
       retry_camera(now);
+    } else if (!devices_.camera && devices_.find_camera && config_.camera.retry_interval_s > 0 &&
+               now >= next_camera_retry_ns_) {
+      find_camera(now);
     }
     if (devices_.camera) {
       const std::int64_t dropped = devices_.camera->stats().dropped;
@@ -200,6 +207,25 @@ void Box::retry_camera(std::int64_t now) {
   last_frame_ns_ = now;
   stalled_ = false;
   perform(machine_.camera_started(), now, "camera_back");
+}
+
+void Box::find_camera(std::int64_t now) {
+  next_camera_retry_ns_ = now + platform::to_ns(config_.camera.retry_interval_s);
+  auto camera = devices_.find_camera();
+  if (!camera) {
+    if (camera.error() != devices_.camera_error) log("camera error: %s", camera.error().c_str());
+    devices_.camera_error = camera.error();  // logged when it changes, not every try
+    return;
+  }
+  devices_.camera = *camera;
+  log("camera found: %s", devices_.camera->name().c_str());
+  if (auto s = devices_.camera->start(); !s) {  // looked for again at the next try
+    log("camera error: %s", s.error().c_str());
+    devices_.camera = nullptr;
+    return;
+  }
+  last_frame_ns_ = now;
+  perform(machine_.camera_started(), now, "camera_found");
 }
 
 void Box::read_buttons(std::int64_t now) {
@@ -278,10 +304,10 @@ void Box::stop_take(const char* reason) {
   const std::int64_t frames = recorder_->frames();
   const WriterStats ws = writer_->stats();
   recorder_->finish(devices_.joints, {{"stop_reason", reason},
-                                       {"dropped_frames", dropped},
-                                       {"frames_seen", frames},
-                                       {"writer_overruns", ws.ring_overruns},
-                                       {"review_video_dropped", ws.video_dropped}});
+                                      {"dropped_frames", dropped},
+                                      {"frames_seen", frames},
+                                      {"writer_overruns", ws.ring_overruns},
+                                      {"review_video_dropped", ws.video_dropped}});
   note_calibration();  // a take shorter than the calibration window decides at its end
   recording_ = false;
   leds_.calibrating = false;

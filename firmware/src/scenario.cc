@@ -46,8 +46,9 @@ Result<double> time_of(const json& item, const std::string& where) {
 Result<Scenario> parse_scenario(const std::string& text, const std::string& path) {
   const json j = json::parse(text, nullptr, false);
   if (j.is_discarded() || !j.is_object()) return Error{path + ": expected a JSON object"};
-  if (const auto k = unknown_key(j, {"bvh", "map", "duration", "events", "faults", "truth_noise_px",
-                                     "seed", "pixel_format", "joints", "calibration_pose"});
+  if (const auto k =
+          unknown_key(j, {"bvh", "map", "duration", "events", "faults", "truth_noise_px", "seed",
+                          "pixel_format", "joints", "calibration_pose", "camera_connected_at"});
       !k.empty())
     return Error{path + ": unknown key \"" + k + "\""};
   const auto dir = std::filesystem::path(path).parent_path();
@@ -86,6 +87,11 @@ Result<Scenario> parse_scenario(const std::string& text, const std::string& path
     if (!j["calibration_pose"].is_boolean())
       return Error{path + ": calibration_pose: must be true or false"};
     s.calibration_pose = j["calibration_pose"].get<bool>();
+  }
+  if (j.contains("camera_connected_at")) {
+    if (!j["camera_connected_at"].is_number() || !(j["camera_connected_at"].get<double>() >= 0))
+      return Error{path + ": camera_connected_at: must be a number of seconds >= 0"};
+    s.camera_connected_at = j["camera_connected_at"].get<double>();
   }
   if (j.contains("seed")) {
     if (!j["seed"].is_number_unsigned()) return Error{path + ": seed: must be a whole number >= 0"};
@@ -146,8 +152,9 @@ Result<Scenario> parse_scenario(const std::string& text, const std::string& path
       fault.seconds = -1;  // for good
       if (f.contains("seconds")) {
         if (!f["seconds"].is_number() || !(f["seconds"].get<double>() > 0))
-          return Error{where + ".seconds: camera_loss takes a duration in seconds > 0 (or none: "
-                               "for good)"};
+          return Error{where +
+                       ".seconds: camera_loss takes a duration in seconds > 0 (or none: "
+                       "for good)"};
         fault.seconds = f["seconds"].get<double>();
       }
     } else if (kind == "drop_frames") {

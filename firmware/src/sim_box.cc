@@ -204,6 +204,19 @@ int run_sim_box(BoxConfig config, const SimRunOptions& options) {
 
   BoxDevices devices;
   devices.camera = &camera;
+  if (scenario->camera_connected_at > 0) {  // the box starts without it and looks again
+    const std::int64_t connected_ns = platform::to_ns(scenario->camera_connected_at);
+    const std::string missing = "camera: no camera found (simulated: not yet connected)";
+    devices.camera = nullptr;
+    devices.camera_error = missing;
+    devices.find_camera = [&camera, &clock, connected_ns, missing]() -> Result<platform::Camera*> {
+      if (clock.now_ns() < connected_ns) return Error{missing};
+      return static_cast<platform::Camera*>(&camera);
+    };
+    hooks.wait_without_camera = [&clock](std::int64_t ns) {
+      clock.advance_to(clock.now_ns() + ns);
+    };
+  }
   devices.gpio = &gpio;
   devices.clock = &clock;
   std::unique_ptr<TruthTap> tap;

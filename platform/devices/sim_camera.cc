@@ -82,7 +82,15 @@ SimCamera::SimCamera(SimClock& clock, const SimDancer& dancer, const SimCameraOp
 
 Status SimCamera::start() {
   started_ = true;
+  resume_at_clock();  // a camera connected after start-up begins at the clock's time
   return Ok{};
+}
+
+void SimCamera::resume_at_clock() {
+  next_sequence_ = std::max(
+      next_sequence_, static_cast<std::int64_t>(
+                          std::ceil(static_cast<double>(clock_.now_ns()) * 1e-9 * fps_ - 1e-6)));
+  camera_->skip_to(next_sequence_);
 }
 
 std::int64_t SimCamera::frame_time_ns(std::int64_t sequence) const {
@@ -179,11 +187,7 @@ Status SimCamera::reopen() {
     return Error{"sim camera: still lost (scripted fault)"};
   lost_ = false;
   loss_over_ = true;
-  // The sensor starts again at the clock's time.
-  next_sequence_ = std::max(
-      next_sequence_,
-      static_cast<std::int64_t>(std::ceil(static_cast<double>(now) * 1e-9 * fps_ - 1e-6)));
-  camera_->skip_to(next_sequence_);
+  resume_at_clock();  // the sensor starts again at the clock's time
   return Ok{};
 }
 

@@ -247,6 +247,33 @@ TEST(BoxScenario, ACameraThatComesBackIsReopenedAndTheBoxIsReadyAgain) {
   EXPECT_EQ(second["dropped_frames"], 0);  // frames never made while it was away are not drops
 }
 
+TEST(BoxScenario, ACameraConnectedAfterStartUpIsFoundAndTheBoxBecomesReady) {
+  const auto dir = scratch_dir();
+  json events = json::array();
+  click(events, 1.0, "record");  // ignored: no camera yet
+  click(events, 5.0, "record");
+  click(events, 6.5, "record");
+  json s = scenario(7.5, events);
+  s["camera_connected_at"] = 3.0;
+  // The box looks every 2 s from its first loop (0.1 s): at 0.1 and 2.1 s (none), at 4.1 (found).
+  const auto r = run_scenario(dir, s, config_arg(dir));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto fault = r.out.find("LED FAULT on");
+  const auto found = r.out.find("[    4.100] camera found");
+  ASSERT_NE(fault, std::string::npos) << r.out;
+  ASSERT_NE(found, std::string::npos) << r.out;
+  EXPECT_LT(fault, found);
+  EXPECT_NE(r.out.find("[    4.100] state ready", found), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("LED FAULT off", found), std::string::npos) << r.out;
+  const auto t = takes(dir);
+  ASSERT_EQ(t.size(), 1u) << r.out;
+  const json j = take_json(t[0]);
+  EXPECT_TRUE(j["complete"].get<bool>());
+  EXPECT_EQ(j["stop_reason"], "record_button");
+  EXPECT_EQ(j["frames"], 45);         // 5.0 s to 6.5 s
+  EXPECT_EQ(j["dropped_frames"], 0);  // the frames before it was connected were never made
+}
+
 TEST(BoxScenario, WithRetriesOffALostCameraStaysAFault) {
   const auto dir = scratch_dir();
   json events = json::array();

@@ -31,11 +31,12 @@ TEST(Scenario, ParsesEventsAndFaultsWithPathsRelativeToTheFile) {
 
 TEST(Scenario, ACameraLossCanEndAndTheDancerCanSkipTheCalibrationPose) {
   auto s = parse_scenario(R"({"bvh": "clip.bvh", "duration": 10, "calibration_pose": false,
-    "faults": [{"t": 4, "kind": "camera_loss", "seconds": 2.5}]})",
+    "faults": [{"t": 4, "kind": "camera_loss", "seconds": 2.5}], "camera_connected_at": 1.5})",
                           "s.json");
   ASSERT_TRUE(s.ok()) << s.error();
   EXPECT_EQ(s->faults[0].seconds, 2.5);
   EXPECT_FALSE(s->calibration_pose);
+  EXPECT_EQ(s->camera_connected_at, 1.5);
 }
 
 TEST(Scenario, ErrorsNameTheEntry) {
@@ -55,6 +56,7 @@ TEST(Scenario, ErrorsNameTheEntry) {
       {R"({"bvh": "a", "duration": 1, "faults": [{"t": 1, "kind": "camera_loss", "seconds": 0}]})",
        "faults[0].seconds"},
       {R"({"bvh": "a", "duration": 1, "calibration_pose": "yes"})", "calibration_pose:"},
+      {R"({"bvh": "a", "duration": 1, "camera_connected_at": -1})", "camera_connected_at:"},
   };
   for (const auto& [text, message] : cases) {
     auto s = parse_scenario(text, "s.json");

@@ -4,17 +4,12 @@
 // +1 / +2 / 0 in B / G / R against x86-64's). Every part must be found within the first frames
 // and the joints must stay near the truth whatever the shift.
 #include <array>
-#include <fstream>
 #include <ostream>
-#include <sstream>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 
-#include "mocap/core/bvh.h"
-#include "mocap/core/scene.h"
-#include "mocap/core/skeleton_map.h"
-#include "mocap/sim/pose_source.h"
+#include "excerpt_scene.h"
 #include "mocap/sim/simulated_camera.h"
 #include "tracking_fixtures.h"
 
@@ -31,25 +26,13 @@ class ColourShift : public ::testing::TestWithParam<Shift> {};
 
 TEST_P(ColourShift, EveryPartIsFoundAndTheJointsStayNearTheTruth) {
   const Shift shift = GetParam();
-  std::ifstream in(std::string(MOCAP_FIXTURES_DIR) + "/cmu_05_02_excerpt.bvh");
-  std::stringstream text;
-  text << in.rdbuf();
-  auto clip = parse_bvh(text.str());
-  ASSERT_TRUE(clip.ok()) << clip.error();
-  auto map = map_skeleton(*clip, BodyKind::full);
-  ASSERT_TRUE(map.ok());
-  sim::CameraOptions co;
-  SceneOptions so;
-  so.body = BodyKind::full;
-  so.noise_px = 0;
-  so.fps = co.fps;
-  auto scene = make_scene(model_positions(*clip, *map), clip->frame_time, so);
-  ASSERT_TRUE(scene.ok()) << scene.error();
-  const sim::ClipPoses poses(scene->truth, scene->fps);
+  const Scene scene = test::cmu_excerpt_scene();
+  ASSERT_FALSE(scene.truth.empty());
+  const sim::ClipPoses poses(scene.truth, scene.fps);
   const sim::CalibrationThenClip calibration_first(poses);  // as `mocap render --calibrate`
-  Joints3 off = sim::zero_joints();
-  for (auto& p : off) p = Eigen::Vector3f(-1e5f, 0, 0);
-  const sim::StillPose empty(off, 1.0);
+  const sim::StillPose empty = test::empty_hall();
+  sim::CameraOptions co;
+  co.fps = scene.fps;
   auto camera = sim::SimulatedCamera::create(co, calibration_first);
   auto empty_camera = sim::SimulatedCamera::create(co, empty);
   ASSERT_TRUE(camera.ok() && empty_camera.ok());
@@ -100,7 +83,8 @@ TEST_P(ColourShift, EveryPartIsFoundAndTheJointsStayNearTheTruth) {
   for (Part p : {Part::left_foot, Part::right_foot})
     EXPECT_EQ(first_lost[index(p)], -1) << part_name(p) << " still lost at that frame";
   EXPECT_EQ(found, frames - settle) << "frames with every part found";
-  EXPECT_LT(error / joints, 8.0);  // measured 4.3-4.4 px at every shift (134 px before the fix: feet lost)
+  EXPECT_LT(error / joints,
+            8.0);  // measured 4.3-4.4 px at every shift (134 px before the fix: feet lost)
   std::printf("shift %+d %+d %+d: every part found in %d of %d frames, mean %.2f px\n", shift.b,
               shift.g, shift.r, found, frames - settle, error / joints);
 }

@@ -2,16 +2,11 @@
 // noise, blur and drift) of a real CMU dance excerpt, with the default joint offsets and no known
 // first pose: the joints land near the truth and every part is found in most frames.
 #include <algorithm>
-#include <fstream>
-#include <sstream>
 #include <vector>
 
 #include <gtest/gtest.h>
 
-#include "mocap/core/bvh.h"
-#include "mocap/core/scene.h"
-#include "mocap/core/skeleton_map.h"
-#include "mocap/sim/pose_source.h"
+#include "excerpt_scene.h"
 #include "mocap/sim/simulated_camera.h"
 #include "tracking_fixtures.h"
 
@@ -19,24 +14,12 @@ namespace mocap::tracking {
 namespace {
 
 TEST(Rendered, CmuDanceExcerptIsTrackedNearTheTruth) {
-  std::ifstream in(std::string(MOCAP_FIXTURES_DIR) + "/cmu_05_02_excerpt.bvh");
-  std::stringstream text;
-  text << in.rdbuf();
-  auto clip = parse_bvh(text.str());
-  ASSERT_TRUE(clip.ok()) << clip.error();
-  auto map = map_skeleton(*clip, BodyKind::full);
-  ASSERT_TRUE(map.ok());
-  SceneOptions so;
-  so.body = BodyKind::full;
-  so.noise_px = 0;
-  auto scene = make_scene(model_positions(*clip, *map), clip->frame_time, so);
-  ASSERT_TRUE(scene.ok()) << scene.error();
-  const sim::ClipPoses poses(scene->truth, scene->fps);
-  Joints3 off = sim::zero_joints();
-  for (auto& p : off) p = Eigen::Vector3f(-1e5f, 0, 0);
-  const sim::StillPose empty(off, 1.0);
+  const Scene scene = test::cmu_excerpt_scene();
+  ASSERT_FALSE(scene.truth.empty());
+  const sim::ClipPoses poses(scene.truth, scene.fps);
+  const sim::StillPose empty = test::empty_hall();
   sim::CameraOptions co;
-  co.fps = scene->fps;
+  co.fps = scene.fps;
   auto camera = sim::SimulatedCamera::create(co, poses);
   auto empty_camera = sim::SimulatedCamera::create(co, empty);
   ASSERT_TRUE(camera.ok() && empty_camera.ok());
@@ -56,7 +39,9 @@ TEST(Rendered, CmuDanceExcerptIsTrackedNearTheTruth) {
     ++frames;
     found += out.all_parts_found;
     for (int k = 0; k < kUpperJointCount; ++k)
-      errors.push_back((out.joints.joints[static_cast<std::size_t>(k)] - truth.joints2[static_cast<std::size_t>(k)]).norm());
+      errors.push_back((out.joints.joints[static_cast<std::size_t>(k)] -
+                        truth.joints2[static_cast<std::size_t>(k)])
+                           .norm());
   }
   ASSERT_GT(frames, 30);
   double mean = 0;
@@ -67,8 +52,8 @@ TEST(Rendered, CmuDanceExcerptIsTrackedNearTheTruth) {
   EXPECT_LT(mean, 6.0);  // measured 3.7 px
   EXPECT_LT(p95, 16.0);  // measured 10.4 px
   EXPECT_GT(static_cast<double>(found) / frames, 0.8);
-  std::printf("rendered excerpt: %d frames, mean %.2f px, p95 %.2f px, all parts found %.2f\n", frames,
-              mean, p95, static_cast<double>(found) / frames);
+  std::printf("rendered excerpt: %d frames, mean %.2f px, p95 %.2f px, all parts found %.2f\n",
+              frames, mean, p95, static_cast<double>(found) / frames);
 }
 
 }  // namespace

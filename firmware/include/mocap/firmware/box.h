@@ -28,6 +28,10 @@ namespace mocap::firmware {
 struct BoxDevices {
   platform::Camera* camera = nullptr;  // nullptr: no camera (the box shows FAULT)
   std::string camera_error;            // why there is none
+  // Looks for a camera again when there was none at start-up (every camera.retry_interval_s):
+  // a box that boots before its camera is ready, or whose cable is seated after power-on. The
+  // camera stays the caller's. Unset: no camera means FAULT until a restart.
+  std::function<Result<platform::Camera*>()> find_camera;
   platform::Gpio* gpio = nullptr;
   const platform::Clock* clock = nullptr;
   JointsSource* joints = nullptr;
@@ -44,6 +48,9 @@ struct BoxHooks {
   bool lockstep = false;
   // Prints state changes and events ("[  12.345] state recording"). Default: stdout.
   std::function<void(const char* line)> log;
+  // Waits `ns` while there is no camera to pace the loop. Unset: sleeps (the board); the
+  // simulation moves its clock instead.
+  std::function<void(std::int64_t ns)> wait_without_camera;
   // Frame-loop allocation checks: called after each processed frame.
   std::function<void(std::int64_t frame_index)> after_frame;
 };
@@ -81,6 +88,7 @@ class Box {
   void take_frame(const platform::FrameView& frame);
   void note_calibration();
   void retry_camera(std::int64_t now);
+  void find_camera(std::int64_t now);
   void read_buttons(std::int64_t now);
   void update_leds(std::int64_t now);
 
@@ -113,7 +121,7 @@ class Box {
   std::int64_t last_found_ns_ = INT64_MIN / 2;
   std::int64_t last_dropped_ = 0;
   bool stalled_ = false;
-  std::int64_t next_camera_retry_ns_ = 0;  // after a camera loss
+  std::int64_t next_camera_retry_ns_ = 0;  // after a camera loss, or none at start-up
   BoxStats stats_{};
   double frame_us_sum_ = 0;
   std::string last_take_dir_;

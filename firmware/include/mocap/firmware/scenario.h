@@ -3,7 +3,7 @@
 //   {"bvh": PATH, "map": PATH (optional), "duration": seconds,
 //    "events": [{"t": s, "button": "record"|"mark", "action": "press"|"release"}],
 //    "faults": [{"t": s, "kind": "camera_stall", "seconds": s} |
-//               {"t": s, "kind": "camera_loss", "seconds": s (optional: back after s; else for good)} |
+//               {"t": s, "kind": "camera_loss", "seconds": s (optional; none: for good)} |
 //               {"t": s, "kind": "drop_frames", "count": n} | {"t": s, "kind": "disk_full"} |
 //               {"t": s, "kind": "kill"}],
 //    "truth_noise_px": px (optional, default 1), "seed": n (optional),
@@ -11,7 +11,9 @@
 //    "joints": "tracker"|"truth" (optional, default tracker; truth: the camera's true 2D joints
 //    plus truth_noise_px noise, for tests that need exact joints),
 //    "calibration_pose": true|false (optional, default true: the dancer takes the calibration
-//    pose at every RECORD press; false: dances straight on)}
+//    pose at every RECORD press; false: dances straight on),
+//    "camera_connected_at": s (optional, default 0: there at start-up; later, the box starts
+//    without a camera, as one that boots before its camera is ready)}
 // Paths are relative to the scenario file.
 #pragma once
 
@@ -50,7 +52,8 @@ struct Scenario {
   std::uint64_t seed = 1;
   bool yuv420 = false;
   bool truth_joints = false;  // "joints": "truth": the camera's true joints instead of the tracker
-  bool calibration_pose = true;  // the dancer takes the calibration pose at each RECORD press
+  bool calibration_pose = true;    // the dancer takes the calibration pose at each RECORD press
+  double camera_connected_at = 0;  // seconds; > 0: no camera at start-up until then
 };
 
 // Parses the scenario text; `path` names it in errors and anchors relative paths. Reads the map

@@ -96,6 +96,7 @@ class SimCamera final : public Camera {
   SimCamera(SimClock& clock, const SimDancer& dancer, const SimCameraOptions& options,
             SimCameraFaults faults);
   bool skipped(std::int64_t sequence) const;
+  void resume_at_clock();  // the next frame is the first at or after the clock's time
 
   static constexpr int kSlots = 3;
   SimClock& clock_;
