@@ -266,9 +266,11 @@ void Box::perform(Action a, std::int64_t t_ns, const char* reason) {
       leds_.mark_blink_until_ns = t_ns + kLedFlashNs;
       log("mark %lld", static_cast<long long>(++marks_));
       break;
-    case Action::ignore_mark:
+    case Action::ignore_press:
       leds_.ignored_blink_until_ns = t_ns + kLedFlashNs;
-      log("mark ignored (not recording)");
+      // MARK when not recording; RECORD only when there is no camera to record from.
+      log(std::strcmp(reason, "mark") == 0 ? "mark ignored (not recording)"
+                                           : "record ignored (no camera)");
       break;
     case Action::shutdown: log("shutting down"); break;
   }

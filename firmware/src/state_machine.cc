@@ -57,7 +57,7 @@ Action BoxStateMachine::record_pressed(std::int64_t t_ns) {
     case BoxState::finishing: state_ = BoxState::recording; return Action::start_take;
     case BoxState::recording: state_ = BoxState::finishing; return Action::stop_take;
     case BoxState::fault:
-      if (fault_ != FaultCause::disk) return Action::ignore_mark;
+      if (fault_ != FaultCause::disk) return Action::ignore_press;
       state_ = BoxState::recording;  // space may have been freed: try again
       fault_ = FaultCause::none;
       return Action::start_take;
@@ -73,7 +73,7 @@ Action BoxStateMachine::record_released(std::int64_t) {
 Action BoxStateMachine::mark_pressed(std::int64_t) {
   if (state_ == BoxState::recording) return Action::add_mark;
   if (state_ == BoxState::shutting_down) return Action::none;
-  return Action::ignore_mark;
+  return Action::ignore_press;
 }
 
 Action BoxStateMachine::tick(std::int64_t now_ns) {

@@ -258,6 +258,7 @@ TEST(BoxScenario, ACameraConnectedAfterStartUpIsFoundAndTheBoxBecomesReady) {
   // The box looks every 2 s from its first loop (0.1 s): at 0.1 and 2.1 s (none), at 4.1 (found).
   const auto r = run_scenario(dir, s, config_arg(dir));
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("[    1.000] record ignored (no camera)"), std::string::npos) << r.out;
   const auto fault = r.out.find("LED FAULT on");
   const auto found = r.out.find("[    4.100] camera found");
   ASSERT_NE(fault, std::string::npos) << r.out;

@@ -23,12 +23,12 @@ TEST(BoxStateMachine, StartsAndFaultsWithoutACamera) {
   none.camera_lost();
   EXPECT_EQ(none.state(), BoxState::fault);
   EXPECT_EQ(none.fault(), FaultCause::camera);
-  EXPECT_EQ(none.record_pressed(0), Action::ignore_mark);  // nothing to record
+  EXPECT_EQ(none.record_pressed(0), Action::ignore_press);  // nothing to record
 }
 
 TEST(BoxStateMachine, RecordTogglesTakesAndMarkOnlyMarksWhileRecording) {
   auto m = ready_box();
-  EXPECT_EQ(m.mark_pressed(0), Action::ignore_mark);
+  EXPECT_EQ(m.mark_pressed(0), Action::ignore_press);
   EXPECT_EQ(m.record_pressed(1), Action::start_take);
   EXPECT_EQ(m.state(), BoxState::recording);
   m.record_released(2);
@@ -36,7 +36,7 @@ TEST(BoxStateMachine, RecordTogglesTakesAndMarkOnlyMarksWhileRecording) {
   EXPECT_EQ(m.record_pressed(4), Action::stop_take);
   EXPECT_EQ(m.state(), BoxState::finishing);
   m.record_released(5);
-  EXPECT_EQ(m.mark_pressed(6), Action::ignore_mark);
+  EXPECT_EQ(m.mark_pressed(6), Action::ignore_press);
   EXPECT_EQ(m.record_pressed(7), Action::start_take);  // the next take while the last one closes
   m.record_released(8);
   EXPECT_EQ(m.record_pressed(9), Action::stop_take);

@@ -4,7 +4,8 @@
 //   ready     RECORD -> recording (start take); MARK -> ignored (short blink)
 //   recording RECORD -> finishing (stop take); MARK -> marker; camera loss / disk error -> fault
 //   finishing take closed -> ready; RECORD -> recording (the next take)
-//   fault     camera: stays (nothing to record); disk: RECORD tries a new take
+//   fault     camera: stays, RECORD ignored (short blink); camera back or found -> ready;
+//             disk: RECORD tries a new take
 //   any state: RECORD held for hold_ns -> shutting_down (a take in progress is finished)
 #pragma once
 
@@ -16,7 +17,7 @@ namespace mocap::firmware {
 enum class BoxState : std::uint8_t { starting, ready, recording, finishing, fault, shutting_down };
 std::string_view state_name(BoxState s);
 
-enum class Action : std::uint8_t { none, start_take, stop_take, add_mark, ignore_mark, shutdown };
+enum class Action : std::uint8_t { none, start_take, stop_take, add_mark, ignore_press, shutdown };
 
 enum class FaultCause : std::uint8_t { none, camera, disk };
 
