@@ -505,9 +505,9 @@ constexpr std::array<BodyConstraint, 11> kCollisions{{
 
 constexpr bool fits(std::span<const BodyConstraint> list, BodyKind body) {
   const unsigned allowed = (1U << link_count(body)) - 1U;
-  for (const BodyConstraint& c : list)
-    if ((c.links & ~allowed) != 0 || std::popcount(c.links) > 8) return false;
-  return true;
+  return std::ranges::all_of(list, [allowed](const BodyConstraint& c) {
+    return (c.links & ~allowed) == 0 && std::popcount(c.links) <= 8;
+  });
 }
 static_assert(fits(std::span(kJointLimits).first(kUpperJointLimits), BodyKind::upper));
 static_assert(fits(std::span(kCollisions).first(kUpperCollisions), BodyKind::upper));

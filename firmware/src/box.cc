@@ -56,7 +56,7 @@ Box::Box(const BoxConfig& config, BoxDevices devices, BoxHooks hooks)
 
 Box::~Box() = default;
 
-void Box::log(const char* format, ...) {
+void Box::log(const char* format, ...) const {
   char line[512];
   const double t = platform::seconds(devices_.clock->now_ns() - start_ns_);
   int n = std::snprintf(line, sizeof line, "[%9.3f] ", t);

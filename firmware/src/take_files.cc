@@ -23,8 +23,7 @@ std::string header(BodyKind body, const char* axes) {
 template <typename... Args>
 bool append(std::span<char> buf, std::size_t& used, const char* format, Args... args) {
   if (used >= buf.size()) return false;
-  // Every caller in this file passes a literal format, so the format is not data.
-  // NOLINTNEXTLINE(clang-diagnostic-format-security)
+  // Every caller in this file passes a literal format with arguments, so the format is not data.
   const int n = std::snprintf(buf.data() + used, buf.size() - used, format, args...);
   if (n < 0 || static_cast<std::size_t>(n) >= buf.size() - used) return false;
   used += static_cast<std::size_t>(n);
@@ -48,7 +47,7 @@ std::size_t format_joints2d_row(std::span<char> buf, std::int64_t frame, double 
                 static_cast<double>(confidence[static_cast<std::size_t>(j)])))
       return 0;
   }
-  return append(buf, used, "\n") ? used : 0;
+  return append(buf, used, "%s", "\n") ? used : 0;
 }
 
 std::size_t format_joints3d_row(std::span<char> buf, std::int64_t frame, double t, const Joints3& m,
@@ -62,7 +61,7 @@ std::size_t format_joints3d_row(std::span<char> buf, std::int64_t frame, double 
                 static_cast<double>(confidence[static_cast<std::size_t>(j)])))
       return 0;
   }
-  return append(buf, used, "\n") ? used : 0;
+  return append(buf, used, "%s", "\n") ? used : 0;
 }
 
 Status Joints3CsvReader::open(const std::string& path, BodyKind body) {

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <map>
 #include <mutex>
+#include <utility>
 #include <vector>
 
 #include <libcamera/camera.h>
@@ -55,7 +56,7 @@ struct Mapping {
 
 class LibcameraCamera final : public Camera {
  public:
-  explicit LibcameraCamera(const LibcameraOptions& options) : options_(options) {}
+  explicit LibcameraCamera(LibcameraOptions options) : options_(std::move(options)) {}
   ~LibcameraCamera() override { shutdown(); }
   LibcameraCamera(const LibcameraCamera&) = delete;
   LibcameraCamera& operator=(const LibcameraCamera&) = delete;

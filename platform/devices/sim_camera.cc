@@ -103,12 +103,11 @@ bool SimCamera::skipped(std::int64_t sequence) const {
         return t_ns >= s.t_ns && t_ns < s.t_ns + s.duration_ns;
       }))
     return true;
-  for (const auto& d : faults_.drops) {
+  return std::ranges::any_of(faults_.drops, [&](const auto& d) {
     const auto first =
         static_cast<std::int64_t>(std::ceil(static_cast<double>(d.t_ns) * 1e-9 * fps_ - 1e-6));
-    if (sequence >= first && sequence < first + d.count) return true;
-  }
-  return false;
+    return sequence >= first && sequence < first + d.count;
+  });
 }
 
 FrameWait SimCamera::next_frame(FrameView& out, std::int64_t timeout_ns) {

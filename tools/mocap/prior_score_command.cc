@@ -98,7 +98,7 @@ int run_prior_score(PriorScoreArgs& a) {
                                {"argmax", arg},
                                {"link_frames", counted}});
   }
-  const double clips = static_cast<double>(a.clips.size());
+  const auto clips = static_cast<double>(a.clips.size());
   report["mean_one_link"] = sum_one / clips;
   report["mean_argmax"] = sum_arg / clips;
   report["body"] = a.body;

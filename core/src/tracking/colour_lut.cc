@@ -13,7 +13,8 @@ std::uint8_t to_u8(float v) {
 std::uint8_t classify(std::uint8_t r0, std::uint8_t g0, std::uint8_t b0, const SkinModel& skin,
                       const GoldColour& gold, float gain) {
   const float k = 1.0f / gain;
-  const std::uint8_t r = to_u8(k * r0), g = to_u8(k * g0), b = to_u8(k * b0);
+  const std::uint8_t r = to_u8(k * static_cast<float>(r0)), g = to_u8(k * static_cast<float>(g0)),
+                     b = to_u8(k * static_cast<float>(b0));
   if (is_gold(r, g, b, gold)) return kGold;
   return skin.is_skin(r, g, b) ? kSkin : kOther;
 }
@@ -21,7 +22,8 @@ std::uint8_t classify(std::uint8_t r0, std::uint8_t g0, std::uint8_t b0, const S
 }  // namespace
 
 bool is_gold(std::uint8_t r, std::uint8_t g, std::uint8_t b, const GoldColour& gold) {
-  const float R = r / 255.0f, G = g / 255.0f, B = b / 255.0f;
+  const float R = static_cast<float>(r) / 255.0f, G = static_cast<float>(g) / 255.0f,
+              B = static_cast<float>(b) / 255.0f;
   const float mx = std::max({R, G, B}), mn = std::min({R, G, B});
   if (mx < gold.min_value || mx <= 0) return false;
   const float s = (mx - mn) / mx;
@@ -47,7 +49,7 @@ void ColourLut::rebuild(const SkinModel& skin, const GoldColour& gold, float gai
   }
   // YUV cell centres back to RGB (BT.601 full range), then the same classes.
   for (unsigned i = 0; i < yuv_.size(); ++i) {
-    const float y = static_cast<float>(((i >> 12) << 3) + 4);
+    const auto y = static_cast<float>(((i >> 12) << 3) + 4);
     const float u = static_cast<float>((((i >> 6) & 63u) << 2) + 2) - 128.0f;
     const float v = static_cast<float>(((i & 63u) << 2) + 2) - 128.0f;
     yuv_[i] = classify(to_u8(y + 1.402f * v), to_u8(y - 0.344136f * u - 0.714136f * v),

@@ -8,16 +8,19 @@
 namespace {
 std::atomic<std::int64_t> g_allocations{0};
 
-void* counted_alloc(std::size_t size) {
+// nullptr when out of memory: the throwing forms throw, the nothrow forms return it.
+void* counted_malloc(std::size_t size) noexcept {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
+  return std::malloc(size == 0 ? 1 : size);
 }
-void* counted_alloc_aligned(std::size_t size, std::align_val_t align) {
+void* counted_malloc_aligned(std::size_t size, std::align_val_t align) noexcept {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   const auto a = static_cast<std::size_t>(align);
-  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
+  return std::aligned_alloc(a, (size + a - 1) / a * a);
+}
+void* or_throw(void* p) {
+  if (p == nullptr) throw std::bad_alloc();
+  return p;
 }
 }  // namespace
 
@@ -25,31 +28,27 @@ namespace mocap::eval {
 std::int64_t allocation_count() { return g_allocations.load(std::memory_order_relaxed); }
 }  // namespace mocap::eval
 
-void* operator new(std::size_t size) { return counted_alloc(size); }
-void* operator new[](std::size_t size) { return counted_alloc(size); }
-void* operator new(std::size_t size, std::align_val_t a) { return counted_alloc_aligned(size, a); }
-void* operator new[](std::size_t size, std::align_val_t a) { return counted_alloc_aligned(size, a); }
+void* operator new(std::size_t size) { return or_throw(counted_malloc(size)); }
+void* operator new[](std::size_t size) { return or_throw(counted_malloc(size)); }
+void* operator new(std::size_t size, std::align_val_t a) {
+  return or_throw(counted_malloc_aligned(size, a));
+}
+void* operator new[](std::size_t size, std::align_val_t a) {
+  return or_throw(counted_malloc_aligned(size, a));
+}
 // The nothrow forms too (std::stable_sort's buffer uses them): left to the library's, they would
 // allocate outside the count and be freed here with std::free (ASan: alloc-dealloc mismatch).
 void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  try {
-    return counted_alloc(size);
-  } catch (const std::bad_alloc&) {
-    return nullptr;
-  }
+  return counted_malloc(size);
 }
-void* operator new[](std::size_t size, const std::nothrow_t& t) noexcept {
-  return operator new(size, t);
+void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
+  return counted_malloc(size);
 }
 void* operator new(std::size_t size, std::align_val_t a, const std::nothrow_t&) noexcept {
-  try {
-    return counted_alloc_aligned(size, a);
-  } catch (const std::bad_alloc&) {
-    return nullptr;
-  }
+  return counted_malloc_aligned(size, a);
 }
-void* operator new[](std::size_t size, std::align_val_t a, const std::nothrow_t& t) noexcept {
-  return operator new(size, a, t);
+void* operator new[](std::size_t size, std::align_val_t a, const std::nothrow_t&) noexcept {
+  return counted_malloc_aligned(size, a);
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }

@@ -288,7 +288,7 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
       for (int k = 1; k < n; ++k)
         if (std::popcount(masks[k]) > std::popcount(pick)) pick = masks[k];
       best[i] = static_cast<FlipMask>(pick | ~g.two_state_mask);  // in-plane links: toward too
-      const FlipMask truth_mask =
+      const auto truth_mask =
           static_cast<FlipMask>(mask_from_pose(scene->truth[i], body) & g.two_state_mask);
       if (!generator.feasible(g, h, truth_mask)) ++truth_infeasible;
     }

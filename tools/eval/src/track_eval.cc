@@ -57,8 +57,10 @@ nlohmann::json error_json(const std::vector<std::vector<double>>& per_joint, Bod
 
 bool cue_matches_truth(const OcclusionCue& cue, const Joints3& truth) {
   const auto depth_at = [&](int l) {
-    const Eigen::Vector3f a = truth[static_cast<std::size_t>(index(kLinks[static_cast<std::size_t>(l)].parent))];
-    const Eigen::Vector3f b = truth[static_cast<std::size_t>(index(kLinks[static_cast<std::size_t>(l)].child))];
+    const Eigen::Vector3f& a =
+        truth[static_cast<std::size_t>(index(kLinks[static_cast<std::size_t>(l)].parent))];
+    const Eigen::Vector3f& b =
+        truth[static_cast<std::size_t>(index(kLinks[static_cast<std::size_t>(l)].child))];
     const Eigen::Vector2f a2 = image_of(a), d = image_of(b) - a2;
     const float t = d.squaredNorm() > 1e-6f ? std::clamp((cue.at - a2).dot(d) / d.squaredNorm(), 0.0f, 1.0f) : 0.5f;
     return a.z() + t * (b.z() - a.z());

@@ -64,7 +64,7 @@ Result<nlohmann::json> run_tracking_bench(std::string_view bvh_text, const track
     bgr.push_back(m);
     yuv.push_back(y);
   }
-  const double frames = static_cast<double>(bgr.size());
+  const auto frames = static_cast<double>(bgr.size());
 
   tracking::TrackerConfig tc;
   tc.body = BodyKind::full;

@@ -79,7 +79,7 @@ class Box {
   BoxState state() const { return machine_.state(); }
 
  private:
-  void log(const char* format, ...);
+  void log(const char* format, ...) const;
   void set_state_logged();
   void perform(Action a, std::int64_t t_ns, const char* reason);
   void start_take(std::int64_t t_ns);

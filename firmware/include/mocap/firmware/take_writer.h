@@ -35,7 +35,10 @@ struct WriterOptions {
   bool lockstep = false;
 };
 
-// What the frame loop knows at the start of a take.
+// What the frame loop knows at the start of a take. (clang-tidy follows the implicit destructor
+// into nlohmann::json's, which may allocate to tear down a deeply nested value; json's own
+// destructor is noexcept, so this struct adds no exception path of its own.)
+// NOLINTNEXTLINE(bugprone-exception-escape)
 struct TakeStart {
   std::string dir;     // the take's folder (created by the writer)
   nlohmann::json doc;  // take.json's fields known at the start
