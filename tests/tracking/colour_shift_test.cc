@@ -10,7 +10,6 @@
 #include <opencv2/core.hpp>
 
 #include "excerpt_scene.h"
-#include "mocap/sim/simulated_camera.h"
 #include "tracking_fixtures.h"
 
 namespace mocap::tracking {
@@ -30,15 +29,9 @@ TEST_P(ColourShift, EveryPartIsFoundAndTheJointsStayNearTheTruth) {
   ASSERT_FALSE(scene.truth.empty());
   const sim::ClipPoses poses(scene.truth, scene.fps);
   const sim::CalibrationThenClip calibration_first(poses);  // as `mocap render --calibrate`
-  const sim::StillPose empty = test::empty_hall();
-  sim::CameraOptions co;
-  co.fps = scene.fps;
-  auto camera = sim::SimulatedCamera::create(co, calibration_first);
-  auto empty_camera = sim::SimulatedCamera::create(co, empty);
-  ASSERT_TRUE(camera.ok() && empty_camera.ok());
-  cv::Mat frame = camera->allocate_frame(), background = empty_camera->allocate_frame();
-  sim::FrameTruth truth = camera->allocate_truth();
-  ASSERT_TRUE(empty_camera->capture(background, truth).ok());
+  auto filming = test::film(calibration_first, scene.fps);
+  ASSERT_TRUE(filming);
+  auto& [camera, frame, background, truth] = *filming;
 
   TrackerConfig config;  // default joint offsets, as the box before its calibration
   config.body = BodyKind::full;
@@ -57,7 +50,7 @@ TEST_P(ColourShift, EveryPartIsFoundAndTheJointsStayNearTheTruth) {
   ASSERT_TRUE((*tracker)->learn_background(decode(background)).ok());
 
   // The calibration pose is held for 1 s: the box calibrates from these frames.
-  const int frames = static_cast<int>(co.fps);
+  const int frames = static_cast<int>(scene.fps);
   // A small part may need confirm_frames frames in place before it is taken.
   const int settle = config.parts.confirm_frames;
   int found = 0;
@@ -67,7 +60,7 @@ TEST_P(ColourShift, EveryPartIsFoundAndTheJointsStayNearTheTruth) {
   int joints = 0;
   TrackedFrame out;
   for (int f = 0; f < frames; ++f) {
-    ASSERT_TRUE(camera->capture(frame, truth).ok());
+    ASSERT_TRUE(camera.capture(frame, truth).ok());
     ASSERT_TRUE((*tracker)->track(decode(frame), out).ok());
     if (f < settle) continue;
     found += out.all_parts_found;

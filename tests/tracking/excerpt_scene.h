@@ -1,8 +1,9 @@
-// The simulated camera's subjects for rendered tracking tests: the CMU 05_02 excerpt
-// (tests/fixtures, full body, no noise, 30 fps) and the empty hall (every joint far out of view).
+// What rendered tracking tests film: the CMU 05_02 excerpt (tests/fixtures, full body, no
+// noise, 30 fps) and the empty hall (every joint far out of view), through the simulated camera.
 #pragma once
 
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -12,6 +13,7 @@
 #include "mocap/core/scene.h"
 #include "mocap/core/skeleton_map.h"
 #include "mocap/sim/pose_source.h"
+#include "mocap/sim/simulated_camera.h"
 
 namespace mocap::test {
 
@@ -45,6 +47,35 @@ inline sim::StillPose empty_hall() {
   Joints3 off = sim::zero_joints();
   for (auto& p : off) p = Eigen::Vector3f(-1e5f, 0, 0);
   return {off, 1.0};
+}
+
+// The simulated camera filming `subject` (borrowed: it must outlive the camera) at `fps`, its
+// frame and truth buffers, and the empty hall as the same camera sees it. nullopt (with the
+// reason as a test failure) when the camera refuses its options.
+struct Filming {
+  sim::SimulatedCamera camera;
+  cv::Mat frame, background;
+  sim::FrameTruth truth;
+};
+inline std::optional<Filming> film(const sim::PoseSource& subject, double fps) {
+  sim::CameraOptions co;
+  co.fps = fps;
+  auto camera = sim::SimulatedCamera::create(co, subject);
+  const sim::StillPose empty = empty_hall();
+  auto empty_camera = sim::SimulatedCamera::create(co, empty);
+  if (!camera.ok() || !empty_camera.ok()) {
+    ADD_FAILURE() << (camera.ok() ? empty_camera.error() : camera.error());
+    return std::nullopt;
+  }
+  Filming f{std::move(camera).value(), {}, {}, {}};
+  f.frame = f.camera.allocate_frame();
+  f.background = empty_camera->allocate_frame();
+  f.truth = f.camera.allocate_truth();
+  if (auto s = empty_camera->capture(f.background, f.truth); !s.ok()) {
+    ADD_FAILURE() << s.error();
+    return std::nullopt;
+  }
+  return f;
 }
 
 }  // namespace mocap::test

@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 
 #include "excerpt_scene.h"
-#include "mocap/sim/simulated_camera.h"
 #include "tracking_fixtures.h"
 
 namespace mocap::tracking {
@@ -17,15 +16,9 @@ TEST(Rendered, CmuDanceExcerptIsTrackedNearTheTruth) {
   const Scene scene = test::cmu_excerpt_scene();
   ASSERT_FALSE(scene.truth.empty());
   const sim::ClipPoses poses(scene.truth, scene.fps);
-  const sim::StillPose empty = test::empty_hall();
-  sim::CameraOptions co;
-  co.fps = scene.fps;
-  auto camera = sim::SimulatedCamera::create(co, poses);
-  auto empty_camera = sim::SimulatedCamera::create(co, empty);
-  ASSERT_TRUE(camera.ok() && empty_camera.ok());
-  cv::Mat frame = camera->allocate_frame(), background = empty_camera->allocate_frame();
-  sim::FrameTruth truth = camera->allocate_truth();
-  ASSERT_TRUE(empty_camera->capture(background, truth).ok());
+  auto filming = test::film(poses, scene.fps);
+  ASSERT_TRUE(filming);
+  auto& [camera, frame, background, truth] = *filming;
   TrackerConfig config;  // default joint offsets
   auto tracker = Tracker::create(config, test::shipped_skin_model());
   ASSERT_TRUE(tracker.ok());
@@ -33,8 +26,8 @@ TEST(Rendered, CmuDanceExcerptIsTrackedNearTheTruth) {
   std::vector<double> errors;
   int frames = 0, found = 0;
   TrackedFrame out;
-  while (!camera->finished() && frames < 90) {
-    ASSERT_TRUE(camera->capture(frame, truth).ok());
+  while (!camera.finished() && frames < 90) {
+    ASSERT_TRUE(camera.capture(frame, truth).ok());
     ASSERT_TRUE((*tracker)->track(test::bgr_view(frame), out).ok());
     ++frames;
     found += out.all_parts_found;
