@@ -41,20 +41,21 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 namespace reach_key {
 constexpr int kNodeBits = 24;  // node indices below 2^24 (max_layer_nodes is checked)
 constexpr double kScale = 65536.0;
-constexpr float kMaxCost = 2097152.0f;       // 2^21 nats
-constexpr float kMaxReacquire = 16384.0f;    // 2^14 nats: dearer is never taken anyway
+constexpr float kMaxCost = 2097152.0f;                 // 2^21 nats
+constexpr float kMaxReacquire = 16384.0f;              // 2^14 nats: dearer is never taken anyway
 constexpr std::int64_t kNone = std::int64_t{1} << 62;  // + 14 re-acquisitions stays < 2^63
 inline std::int64_t make(float cost, std::int32_t node) {
-  const auto q = static_cast<std::int64_t>(std::llround(static_cast<double>(std::min(cost, kMaxCost)) * kScale));
+  const auto q = static_cast<std::int64_t>(
+      std::llround(static_cast<double>(std::min(cost, kMaxCost)) * kScale));
   return q << kNodeBits | node;
 }
 inline std::int64_t step(float nats) {
-  return static_cast<std::int64_t>(std::llround(static_cast<double>(std::min(nats, kMaxReacquire)) * kScale))
+  return static_cast<std::int64_t>(
+             std::llround(static_cast<double>(std::min(nats, kMaxReacquire)) * kScale))
          << kNodeBits;
 }
 inline float cost(std::int64_t key) {
-  return key >= kNone ? std::numeric_limits<float>::infinity()
-                      : static_cast<float>(static_cast<double>(key >> kNodeBits) / kScale);
+  return key >= kNone ? kInf : static_cast<float>(static_cast<double>(key >> kNodeBits) / kScale);
 }
 inline std::int32_t node(std::int64_t key) {
   return key >= kNone ? -1 : static_cast<std::int32_t>(key & ((std::int64_t{1} << kNodeBits) - 1));
@@ -171,15 +172,14 @@ struct FlipDecoder::Impl {
   std::vector<std::uint32_t> sub_offset;  // per subset and branch: offset in a table row
   // Re-acquisition (config.reacquire_nats finite): every predecessor the transition into the
   // current layer can name (index slot * block + subset), seen through any set of sign changes
-  // of links two-state in both frames: its cost, exactly (double: v + C |R| has no rounding for
-  // the costs that occur), and the actual node behind it. A mask's slot is its two-state bits
-  // packed together (bit j: the j-th two-state link of the previous frame), so that each pass
-  // of the transform runs over contiguous blocks.
+  // of links two-state in both frames: its cost and the actual node behind it, as one reach_key.
+  // A mask's slot is its two-state bits packed together (bit j: the j-th two-state link of the
+  // previous frame), so that each pass of the transform runs over contiguous blocks.
   bool reacquire = false;
   std::vector<std::int32_t> reach_slot;  // mask -> slot, for the sub-masks of the two-state links
   std::vector<std::int64_t> reach_keys;  // reach_key: cost and node, kNone for none
-  std::vector<float> reach_cost;  // the cost of each key, as the search adds it up
-  std::int64_t reacquire_step = 0;   // reach_key::step(reacquire_nats)
+  std::vector<float> reach_cost;         // the cost of each key, as the search adds it up
+  std::int64_t reacquire_step = 0;       // reach_key::step(reacquire_nats)
   std::vector<std::int32_t> trace;  // confidence: current ancestor of each candidate
   std::vector<float> trace_cost;
   // Continuous depth: the smoother and its window of observations along the best path.
@@ -488,7 +488,8 @@ void FlipDecoder::Impl::build_reach(const Layer& prev, const Layer& cur) {
     for (std::size_t sp = 0; sp < bp; ++sp) {
       const std::size_t node = static_cast<std::size_t>(p) * bp + sp;
       if (!(prev.nodes[node].cost < kInf)) continue;
-      reach_keys[row + sp] = reach_key::make(prev.nodes[node].cost, static_cast<std::int32_t>(node));
+      reach_keys[row + sp] =
+          reach_key::make(prev.nodes[node].cost, static_cast<std::int32_t>(node));
     }
   }
   const std::int64_t c = reacquire_step;

@@ -253,17 +253,12 @@ void PartTracker::find_lost_skin(const BlobLabeller& skin, const std::array<bool
     used[static_cast<std::size_t>(b)] = true;
   };
   // A blob is taken for a part found anew when it is clearly more than noise: three times the
-  // noise floor at once, or above the floor and held in place for confirm_frames frames. The
-  // size test alone lost feet: a foot's visible skin at 640x480 is 25-55 cells, and the one in
-  // shade sat at 25-34 in every frame of a rendered take, just under the 36-cell limit. Whether
-  // it was ever found hung on one knife-edge cell (background difference 37-38 against a
-  // threshold of 36) that, through the 3x3 opening, joined the foot's two halves in one frame:
-  // x86's decode had that frame (40 cells), aarch64's, 2 grey levels greener, did not, and the
-  // foot stayed lost (57 px instead of 7.6 px; docs/RELIABILITY.md). Persistence does not hang
-  // on a grey level: a foot is where it was last frame, a speck of noise is not. Only for parts
-  // that are lost (no place to look for them): one predicted a moment ago comes back through
-  // its gate or as a clear blob, not from a small one elsewhere (a shin above the hem, held in
-  // place too, took a briefly hidden foot).
+  // noise floor at once, or above the floor and held in place for confirm_frames frames. Size
+  // alone lost feet (25-55 cells, the one in shade just under the 36-cell limit), and whether
+  // one was found hung on a grey level of the video decoder (docs/RELIABILITY.md); a foot is
+  // where it was last frame, a speck of noise is not. Only for parts that are lost: one predicted
+  // a moment ago comes back through its gate or as a clear blob, not from a small one elsewhere
+  // (a shin above the hem, held in place too, took a briefly hidden foot).
   std::array<bool, 64> confirmed{};
   follow_unclaimed(skin, used, confirmed);
   const int min_part = 3 * options_.min_blob_cells;
