@@ -77,6 +77,9 @@ struct Node {
 // The links whose bits may differ from a node's predecessor, and how to expand a subset index.
 struct Transition {
   std::uint16_t same = 0;  // A: two-state in both frames
+  // Links entering the plane beyond max_flips_per_transition (with re-acquisition): their sign
+  // before the plane is forgotten, so a predecessor of either sign joins at no cost.
+  std::uint16_t forgotten = 0;
   int count = 0;           // |V|
   std::array<std::int8_t, kMaxVariable> links{};  // V, in increasing link order
   // Subset index -> flip bits, for every subset of V.
@@ -334,6 +337,11 @@ void FlipDecoder::Impl::choose_transition(const Layer& prev, Layer& cur) {
     variable = static_cast<std::uint16_t>(variable & ~(1U << last));
     ++stats.capped_flip_frames;
   }
+  // With re-acquisition a fixed link entering the plane is not taken from one sign: the paths
+  // that carried the other sign would all end here. Measured on the held-out clips (full body,
+  // 1 px): when five or more links enter the plane together (a dancer turning side-on), taking
+  // them from one sign dropped a clip's flip accuracy to 0.48-0.49.
+  if (reacquire) t.forgotten = static_cast<std::uint16_t>(two_prev & ~two_cur & ~variable);
   for (int l = 0; l < links; ++l)
     if (variable >> l & 1U) t.links[t.count++] = static_cast<std::int8_t>(l);
   for (int s = 0; s < (1 << t.count); ++s) {
@@ -470,7 +478,8 @@ static inline void relax_key(float value, std::int64_t key, float& best, std::in
 
 // The re-acquisition layer: for every mask q over the previous frame's two-state links and
 // every predecessor subset, the cheapest previous node that differs from q only in links
-// two-state in both frames, at its cost plus reacquire_nats per differing link. A distance
+// two-state in both frames (at reacquire_nats per differing link) and in forgotten links (at no
+// cost: Transition::forgotten), at its cost plus those. A distance
 // transform on the hypercube, one pass per such link (in increasing order, as the exhaustive
 // decoder adds the costs); ties to the lowest node index.
 void FlipDecoder::Impl::build_reach(const Layer& prev, const Layer& cur) {
@@ -492,9 +501,10 @@ void FlipDecoder::Impl::build_reach(const Layer& prev, const Layer& cur) {
           reach_key::make(prev.nodes[node].cost, static_cast<std::int32_t>(node));
     }
   }
-  const std::int64_t c = reacquire_step;
   for (int l = 0; l < links; ++l) {
-    if (!(cur.in.same >> l & 1U)) continue;
+    const bool forgotten = cur.in.forgotten >> l & 1U;
+    if (!(cur.in.same >> l & 1U) && !forgotten) continue;
+    const std::int64_t c = forgotten ? 0 : reacquire_step;
     // Link l is slot bit j: the pairs (q, q + 2^j) are two runs of 2^j * bp entries apart.
     const std::size_t run = (std::size_t{1} << std::popcount(two & ((1U << l) - 1))) * bp;
     for (std::size_t base = 0; base < slots * bp; base += 2 * run) {
@@ -699,9 +709,9 @@ void FlipDecoder::Impl::score_exhaustive(Layer& cur) {
             const FlipMask m1 = prev.masks[static_cast<std::size_t>(pi / prev.block)];
             const float t = t_of[static_cast<std::size_t>(pi % prev.block)];
             const unsigned changed = m1 ^ named;
-            if ((changed & ~static_cast<unsigned>(cur.in.same)) != 0) continue;
+            if ((changed & ~static_cast<unsigned>(cur.in.same | cur.in.forgotten)) != 0) continue;
             const std::int64_t key =
-                reach_key::make(v, pi) + std::popcount(changed) * reacquire_step;
+                reach_key::make(v, pi) + std::popcount(changed & cur.in.same) * reacquire_step;
             relax_key(reach_key::cost(key) + t, key, best, best_key);
           }
         }
@@ -785,7 +795,7 @@ void FlipDecoder::Impl::finalize(std::int64_t newest, std::int64_t frame, PoseEs
   const std::uint16_t two = F.g.two_state_mask;
   out.mask = static_cast<FlipMask>((mask_of(trace[0]) & two) | (carried_signs & ~two));
   out.variable = F.in.bits[(1 << F.in.count) - 1];
-  if (reacquire) out.variable = static_cast<FlipMask>(out.variable | F.in.same);
+  if (reacquire) out.variable = static_cast<FlipMask>(out.variable | F.in.same | F.in.forgotten);
   out.sign_confidence.fill(0.5f);
   out.dz_sigma.fill(0.0f);
   out.sign_z.fill(0.0f);

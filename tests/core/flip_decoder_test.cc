@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <limits>
 #include <string>
 #include <vector>
@@ -114,6 +115,40 @@ TEST(FlipDecoder, WeakEvidenceDoesNotReacquire) {
 
 TEST(FlipDecoder, WithoutReacquisitionEvenStrongEvidenceCannotCorrectAFarSign) {
   EXPECT_EQ(wrong_signs_after_a_wrong_start(std::numeric_limits<float>::infinity(), 3.0f), 30);
+}
+
+// The forearm starts in the image plane (90 degrees), swings out toward the camera (to 30) and
+// back, and enters the plane again at frame 20, where no transition may name it
+// (max_flips_per_transition 0, as when many links enter the plane together). A weak prior
+// prefers it toward the camera, as it is in frames 1-19.
+int wrong_signs_before_a_capped_entry(float reacquire_nats) {
+  std::vector<Joints3> truth;
+  for (int k = 0; k <= 24; ++k)
+    truth.push_back(
+        test::forearm_swing(1, 30.0f + 6.0f * static_cast<float>(std::abs(k - 10)), 0)[0]);
+  DecoderConfig config = noiseless(CostKind::velocity, 5);
+  config.max_flips_per_transition = 0;
+  config.reacquire_nats = reacquire_nats;
+  const ForearmTowardCamera prior(0.5f);
+  FlipDecoder decoder(config);
+  decoder.add_unary_cost(&prior);
+  decoder.set_initial_pose(truth.front());
+  std::vector<PoseEstimate> out;
+  PoseEstimate e;
+  for (const Joints3& pose : truth)
+    if (decoder.push(test::project(pose), e)) out.push_back(e);
+  while (decoder.flush(e)) out.push_back(e);
+  EXPECT_EQ(out.size(), truth.size());
+  out.resize(20);
+  return wrong_forearm_signs(out, truth);
+}
+
+TEST(FlipDecoder, ALinkEnteringThePlaneUnnamedKeepsThePathsOfEitherSign) {
+  // With re-acquisition its sign before the plane is forgotten there: both signs live on.
+  EXPECT_EQ(wrong_signs_before_a_capped_entry(1e6f), 0);
+  // Without, it is taken to come from one sign (away): every path toward the camera ends there,
+  // and the five frames still within the lag (15-19) are given away from the camera.
+  EXPECT_EQ(wrong_signs_before_a_capped_entry(std::numeric_limits<float>::infinity()), 5);
 }
 
 TEST(FlipDecoder, FirstOrderCostBouncesOffTheImagePlane) {

@@ -85,6 +85,10 @@ Command add_bench_command(CLI::App& app) {
   bench->add_option("--reacquire", a->bo.reacquire_nats,
                     "nats for a link to change sign in any transition (inf: off)")
       ->check(CLI::Range(0.0, std::numeric_limits<double>::infinity()));
+  bench
+      ->add_option("--max-flips", a->bo.max_flips_per_transition,
+                   "links that may change sign in one transition (0-8)")
+      ->check(CLI::Range(0, 8));
   bench->add_flag("--json", a->json, "print JSON");
   return {bench, [a] { return run_bench_command(*a); }};
 }

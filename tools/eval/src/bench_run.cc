@@ -72,6 +72,7 @@ Result<nlohmann::json> run_bench(std::string_view bvh_text, const BenchOptions& 
   j["depth"] = options.continuous_depth ? "continuous" : "clamp";
   j["evidence"] = options.evidence ? "occlusion (simulated)" : "none";
   j["reacquire_nats"] = options.reacquire_nats;
+  j["max_flips_per_transition"] = options.max_flips_per_transition;
   double allocations = 0;
   for (BodyKind body : {BodyKind::upper, BodyKind::full}) {
     SceneOptions so;
@@ -86,6 +87,7 @@ Result<nlohmann::json> run_bench(std::string_view bvh_text, const BenchOptions& 
     config.noise_px = static_cast<float>(options.noise_px);
     config.continuous_depth = options.continuous_depth;
     config.reacquire_nats = options.reacquire_nats;
+    config.max_flips_per_transition = options.max_flips_per_transition;
     const auto& unary = body == BodyKind::upper ? options.unary_upper : options.unary_full;
     j["unary_costs"] = unary.size();
     const std::string name(body_name(body));

@@ -20,6 +20,7 @@ struct BenchOptions {
   bool continuous_depth = true;  // the depth smoother on (the default decoder)
   bool evidence = true;          // simulated occlusion cues pushed with every frame
   float reacquire_nats = DecoderConfig{}.reacquire_nats;  // the decoder's default
+  int max_flips_per_transition = DecoderConfig{}.max_flips_per_transition;
   // Pose costs (priors) per body, added to both decoders; not owned.
   std::vector<const UnaryCost*> unary_upper, unary_full;
 };
