@@ -844,7 +844,10 @@ void FlipDecoder::Impl::finalize(std::int64_t newest, std::int64_t frame, PoseEs
     for (std::size_t i = 1; i < trace.size(); ++i)
       if ((mask_of(trace[i]) >> l & 1U) != chosen) alt = std::min(alt, trace_cost[i]);
     out.sign_margin[l] = alt - best;
-    out.sign_confidence[l] = confidence_at(config.confidence_by_margin, alt - best);
+    out.sign_confidence[l] = alt - best < kConfidenceMarginKnots.back()
+                                 ? confidence_at(config.confidence_by_margin, alt - best)
+                                 : config.confidence_by_link[static_cast<std::size_t>(config.body)]
+                                                            [static_cast<std::size_t>(l)];
   }
 }
 

@@ -256,7 +256,7 @@ TEST(FlipDecoder, ConfidenceIsCertainWhereNoFlipIsPossibleAndAProbabilityElsewhe
   // At 30-40 degrees the forearm is far out of the plane and cannot reach it in the window: no
   // path has the other sign, and the confidence is the table's value for the largest margins.
   EXPECT_EQ(out[0].sign_margin[link::left_forearm], std::numeric_limits<float>::infinity());
-  EXPECT_EQ(out[0].sign_confidence[link::left_forearm], kConfidenceByMargin.back());
+  EXPECT_EQ(out[0].sign_confidence[link::left_forearm], kConfidenceByLink[0][link::left_forearm]);
   bool uncertain = false;
   for (const PoseEstimate& e : out)
     for (float c : e.sign_confidence) {
@@ -277,10 +277,16 @@ TEST(FlipDecoder, ConfidenceTablesAreProbabilitiesThatGrowWithTheEvidence) {
       }
     }
   }
-  // The decoder reads the table it is given: a table of ones makes every decided sign certain.
+  for (const auto& row : kConfidenceByLink)
+    for (float c : row) {
+      EXPECT_GE(c, 0.5f);
+      EXPECT_LE(c, 1.0f);
+    }
+  // The decoder reads the tables it is given: tables of ones make every decided sign certain.
   const auto truth = test::forearm_swing(31, 30, 4);
   DecoderConfig config = noiseless(CostKind::velocity, 5);
   config.confidence_by_margin.fill(1.0f);
+  for (auto& row : config.confidence_by_link) row.fill(1.0f);
   for (const PoseEstimate& e : run(config, truth))
     for (int l = 0; l < link_count(BodyKind::upper); ++l)
       if (e.sign_margin[l] >= 0) {

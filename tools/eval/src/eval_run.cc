@@ -136,6 +136,7 @@ nlohmann::json calibration_json(const Scene& scene, const std::vector<PoseEstima
   Calibration all, decided, in_plane;
   constexpr std::size_t kKnots = kConfidenceMarginKnots.size();
   std::array<int, kKnots> margin_count{}, margin_right{}, z_count{}, z_right{};
+  std::array<int, kMaxLinks> far_count{}, far_right{};  // margins beyond the last knot, per link
   const auto bin_of = [&](float x) {
     std::size_t k = 0;
     while (k + 1 < kKnots && !(x < kConfidenceMarginKnots[k + 1])) ++k;
@@ -163,6 +164,10 @@ nlohmann::json calibration_json(const Scene& scene, const std::vector<PoseEstima
       const std::size_t k = bin_of(margin);
       ++margin_count[k];
       margin_right[k] += ok;
+      if (!(margin < kConfidenceMarginKnots.back())) {
+        ++far_count[static_cast<std::size_t>(l)];
+        far_right[static_cast<std::size_t>(l)] += ok;
+      }
     }
   }
   nlohmann::json j = all.json();
@@ -178,6 +183,12 @@ nlohmann::json calibration_json(const Scene& scene, const std::vector<PoseEstima
   for (std::size_t k = 0; k < kKnots; ++k)
     zs.push_back({{"from", kConfidenceMarginKnots[k]}, {"count", z_count[k]}, {"right", z_right[k]}});
   j["in_plane_z_bins"] = zs;
+  nlohmann::json far = nlohmann::json::object();
+  for (int l = 0; l < link_count(body); ++l)
+    far[link_name(l)] = {{"link", l},
+                         {"count", far_count[static_cast<std::size_t>(l)]},
+                         {"right", far_right[static_cast<std::size_t>(l)]}};
+  j["largest_margin_by_link"] = far;
   return j;
 }
 

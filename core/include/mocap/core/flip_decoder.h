@@ -32,18 +32,28 @@ enum class DecoderKind : std::uint8_t {
 };
 std::optional<DecoderKind> decoder_from_name(std::string_view name);
 
-// Knots (nats) of the margin -> confidence table, and the table fitted for the default
-// configuration (scripts/fit_confidence on the 55 cmu_more/ clips, upper and full body, init
+// Knots (nats) of the margin -> confidence table, and the tables fitted for the default
+// configuration with the box's priors (scripts/fit_confidence --fold-priors build/prior-weight
+// --extra '--anatomy --evidence occlusion': the 55 cmu_more/ clips, each scored by a learned
+// prior trained on the other fold of scripts/prior-weight's split; upper and full body, init
 // truth and none, 1 px; never on the held-out clips).
 inline constexpr std::array<float, 8> kConfidenceMarginKnots{0, 0.5f, 1, 2, 4, 8, 16, 32};
-// Measured: most decided signs sit at the largest margins (no path with the other sign in the
-// window) and are right only 67% of the time; smaller margins are near chance, and so are the
-// smoother's signs in the plane. The costs say little about which sign is right, and a
-// calibrated confidence says so.
-inline constexpr std::array<float, 8> kConfidenceByMargin{0.514f, 0.514f, 0.515f, 0.515f,
-                                                           0.515f, 0.515f, 0.523f, 0.673f};
-inline constexpr std::array<float, 8> kConfidenceInPlane{0.500f, 0.500f, 0.500f, 0.502f,
-                                                          0.528f, 0.528f, 0.528f, 0.528f};
+// Measured: 99% of decided signs sit beyond the last knot (no path with the other sign within
+// the trace's margin, as the prior's nats at weight 32 add up fast); the few at smaller margins
+// are near chance. The smoother's signs in the plane grow from chance to 0.74 with |dz| / sigma.
+inline constexpr std::array<float, 8> kConfidenceByMargin{0.500f, 0.500f, 0.500f, 0.500f,
+                                                          0.500f, 0.500f, 0.535f, 0.803f};
+inline constexpr std::array<float, 8> kConfidenceInPlane{0.500f, 0.524f, 0.558f, 0.632f,
+                                                         0.738f, 0.738f, 0.738f, 0.738f};
+// Per body (upper, full) and link, for decided signs beyond the last knot. Links differ more than
+// margins do: the head's and the right clavicle's signs are right far less often than the
+// forearms' or the shanks'. (The upper row's leg entries are never read.)
+inline constexpr std::array<std::array<float, kMaxLinks>, 2> kConfidenceByLink{{
+    {0.547f, 0.805f, 0.820f, 0.813f, 0.732f, 0.755f, 0.848f, 0.614f, 0.833f, 0.857f, 0.875f, 0.867f,
+     0.917f, 0.899f},
+    {0.550f, 0.823f, 0.823f, 0.806f, 0.764f, 0.773f, 0.852f, 0.726f, 0.833f, 0.857f, 0.875f, 0.867f,
+     0.917f, 0.899f},
+}};
 
 struct DecoderConfig {
   BodyKind body = BodyKind::upper;
@@ -88,6 +98,8 @@ struct DecoderConfig {
   // kConfidenceMarginKnots. The costs are not true likelihoods, so the margin's meaning is
   // measured, on CMU training clips only (scripts/fit_confidence; docs/ACCURACY.md).
   std::array<float, 8> confidence_by_margin = kConfidenceByMargin;
+  // Beyond the last knot the margin says no more, and the link does: the share measured per link.
+  std::array<std::array<float, kMaxLinks>, 2> confidence_by_link = kConfidenceByLink;
   // The same for links in the plane, whose sign the depth smoother gives: the share measured at
   // |dz| / sigma of its posterior, on the same knots.
   std::array<float, 8> confidence_in_plane = kConfidenceInPlane;
