@@ -22,7 +22,8 @@ FrameGeometry make_geometry(const Joints2& px, const LinkLengths& lengths,
     const float projected_sq = d.squaredNorm();
     const float dz_sq = length * length - projected_sq;
     g.dz[l] = g.dz_seen[l] = dz_sq > 0 ? std::sqrt(dz_sq) : 0.0f;
-    const float resolution = std::sqrt(2.0f * length * std::max(options.noise_px, 0.0f));
+    const float resolution =
+        options.resolution_share() * std::sqrt(2.0f * length * std::max(options.noise_px, 0.0f));
     const float threshold = std::max(options.plane_fraction * length, resolution);
     if (g.dz[l] > threshold) {
       g.two_state_mask = static_cast<std::uint16_t>(g.two_state_mask | 1U << l);

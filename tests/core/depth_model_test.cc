@@ -132,6 +132,9 @@ DecodedSwing decode_swing(const std::vector<Joints3>& truth, const std::vector<J
   config.cost = CostKind::velocity;
   config.lag = 10;
   config.continuous_depth = continuous;
+  // The plane as wide as the 2D noise makes it (share 1), so that the forearm spends frames
+  // one-state there: what this test is about.
+  config.geometry.resolution_share_upper = 1.0f;
   FlipDecoder decoder(config);
   decoder.set_initial_pose(truth.front());
   std::vector<PoseEstimate> out;

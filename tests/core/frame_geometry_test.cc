@@ -46,6 +46,26 @@ TEST(FrameGeometry, NoiseRaisesThePlaneThreshold) {
   EXPECT_EQ(make_geometry(px, lengths_of(pose), noisy).two_state_mask, 0);
 }
 
+TEST(FrameGeometry, TheUpperBodysPlaneIsHalfWhatTheNoiseAloneWouldMakeIt) {
+  // A forearm 15 px out of the plane (58 px long) at 4 px noise: sqrt(2 L sigma) = 21.5 px, so it
+  // is two-state at the upper body's default share (0.5: 10.8 px), one-state at share 1 (the
+  // full body's default).
+  Joints3 pose = test::standing_pose();
+  pose[index(Joint::left_wrist)] = pose[index(Joint::left_elbow)] + Eigen::Vector3f(0, -56.0f, 15);
+  const Joints2 px = test::project(pose);
+  const auto two_state = [&](const GeometryOptions& o) {
+    return (make_geometry(px, lengths_of(pose), o).two_state_mask >> link::left_forearm & 1U) != 0;
+  };
+  GeometryOptions o;
+  o.noise_px = 4;
+  EXPECT_TRUE(two_state(o));
+  o.body = BodyKind::full;
+  EXPECT_FALSE(two_state(o));
+  o.body = BodyKind::upper;
+  o.resolution_share_upper = 1.0f;
+  EXPECT_FALSE(two_state(o));
+}
+
 TEST(FrameGeometry, MaskOfThePoseRebuildsThePose) {
   const Joints3 pose = test::standing_pose();
   GeometryOptions o;

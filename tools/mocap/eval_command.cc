@@ -72,6 +72,15 @@ Command add_eval_command(CLI::App& app) {
                    "nats for a link to change sign in any transition, far from the image plane "
                    "too (a re-acquisition); inf: only the gated flips")
       ->check(CLI::Range(0.0, std::numeric_limits<double>::infinity()));
+  eval->add_option_function<float>(
+          "--resolution",
+          [a](float share) {
+            a->eo.decoder.geometry.resolution_share_upper = share;
+            a->eo.decoder.geometry.resolution_share_full = share;
+          },
+          "links with depth below this share of sqrt(2 L noise) count as in the plane "
+          "(default 0.5 upper body, 1 full)")
+      ->check(CLI::Range(0.0, 4.0));
   eval->add_option("--plane", eo.decoder.geometry.plane_fraction,
                    "depth offsets below this share of the link length count as in the plane")
       ->check(CLI::Range(0.0, 1.0));

@@ -42,14 +42,14 @@ inline constexpr std::array<float, 8> kConfidenceMarginKnots{0, 0.5f, 1, 2, 4, 8
 // the trace's margin, as the prior's nats at weight 32 add up fast); the few at smaller margins
 // are near chance. The smoother's signs in the plane grow from chance to 0.74 with |dz| / sigma.
 inline constexpr std::array<float, 8> kConfidenceByMargin{0.500f, 0.500f, 0.500f, 0.500f,
-                                                          0.500f, 0.500f, 0.535f, 0.803f};
-inline constexpr std::array<float, 8> kConfidenceInPlane{0.500f, 0.524f, 0.558f, 0.632f,
-                                                         0.738f, 0.738f, 0.738f, 0.738f};
+                                                          0.500f, 0.500f, 0.500f, 0.798f};
+inline constexpr std::array<float, 8> kConfidenceInPlane{0.500f, 0.528f, 0.565f, 0.642f,
+                                                         0.745f, 0.745f, 0.761f, 0.850f};
 // Per body (upper, full) and link, for decided signs beyond the last knot. Links differ more than
 // margins do: the head's and the right clavicle's signs are right far less often than the
 // forearms' or the shanks'. (The upper row's leg entries are never read.)
 inline constexpr std::array<std::array<float, kMaxLinks>, 2> kConfidenceByLink{{
-    {0.547f, 0.805f, 0.820f, 0.813f, 0.732f, 0.755f, 0.848f, 0.614f, 0.833f, 0.857f, 0.875f, 0.867f,
+    {0.560f, 0.780f, 0.813f, 0.807f, 0.713f, 0.749f, 0.840f, 0.617f, 0.833f, 0.857f, 0.875f, 0.867f,
      0.917f, 0.899f},
     {0.550f, 0.823f, 0.823f, 0.806f, 0.764f, 0.773f, 0.852f, 0.726f, 0.833f, 0.857f, 0.875f, 0.867f,
      0.917f, 0.899f},

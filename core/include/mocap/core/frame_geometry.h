@@ -40,6 +40,19 @@ struct GeometryOptions {
   // Expected 2D joint noise (px). Below |dz| ~ sqrt(2 L sigma) the 2D length carries no depth
   // (a 1 px error in l moves dz by L / dz px), so such links get one state too.
   float noise_px = 1.0f;
+  // That depth, sqrt(2 L sigma), is scaled by a share (per body) before it is compared. Below 1
+  // the search decides the signs of links nearer the plane too, where the 2D length says little
+  // but the learned prior still does. Chosen on training clips only (scripts/reacquire-sweep
+  // --reacquire 128 --weights 32 --extra '--resolution R', R = 1, 0.75, 0.5, 0.25, 0): at 0.5
+  // flip accuracy +0.011 to +0.015 upper body and +0.002 to +0.010 full, no more below 0.5.
+  // It doubles the nodes: upper body 33 -> 57 us a frame, full 367 -> 924 us (mocap bench
+  // --resolution R), which would break the full body's 1,000 frames/s. So 0.5 for the upper
+  // body and 1 for the full body. Without a prior it did not help (docs/ACCURACY.md, "Failed").
+  float resolution_share_upper = 0.5f;
+  float resolution_share_full = 1.0f;
+  float resolution_share() const {
+    return body == BodyKind::upper ? resolution_share_upper : resolution_share_full;
+  }
 };
 
 // Computes the frame's link vectors and depth offsets. A projection longer than the link (noise,

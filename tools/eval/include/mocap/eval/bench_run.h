@@ -21,6 +21,7 @@ struct BenchOptions {
   bool evidence = true;          // simulated occlusion cues pushed with every frame
   float reacquire_nats = DecoderConfig{}.reacquire_nats;  // the decoder's default
   int max_flips_per_transition = DecoderConfig{}.max_flips_per_transition;
+  float resolution_share = -1;  // for both bodies; < 0: the decoder's defaults
   // Pose costs (priors) per body, added to both decoders; not owned.
   std::vector<const UnaryCost*> unary_upper, unary_full;
 };
