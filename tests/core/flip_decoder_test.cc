@@ -13,16 +13,21 @@
 namespace mocap {
 namespace {
 
-std::vector<PoseEstimate> run(const DecoderConfig& config, const std::vector<Joints3>& truth,
-                              bool init = true) {
-  FlipDecoder decoder(config);
-  if (init) decoder.set_initial_pose(truth.front());
+// Every frame's estimate, the truth's 2D pushed into `decoder`.
+std::vector<PoseEstimate> decode_all(FlipDecoder& decoder, const std::vector<Joints3>& truth) {
   std::vector<PoseEstimate> out;
   PoseEstimate e;
   for (const Joints3& pose : truth)
     if (decoder.push(test::project(pose), e)) out.push_back(e);
   while (decoder.flush(e)) out.push_back(e);
   return out;
+}
+
+std::vector<PoseEstimate> run(const DecoderConfig& config, const std::vector<Joints3>& truth,
+                              bool init = true) {
+  FlipDecoder decoder(config);
+  if (init) decoder.set_initial_pose(truth.front());
+  return decode_all(decoder, truth);
 }
 
 DecoderConfig noiseless(CostKind cost, int lag) {
@@ -78,6 +83,15 @@ class ForearmTowardCamera final : public UnaryCost {
   float nats_;
 };
 
+// The decoder told `initial` as the first pose, with one pose cost, on the truth's 2D.
+std::vector<PoseEstimate> run_from(const DecoderConfig& config, const std::vector<Joints3>& truth,
+                                   const Joints3& initial, const UnaryCost& cost) {
+  FlipDecoder decoder(config);
+  decoder.add_unary_cost(&cost);
+  decoder.set_initial_pose(initial);
+  return decode_all(decoder, truth);
+}
+
 // The forearm stays 40-55 degrees toward the camera (about 35-45 px out of the image plane) for
 // 30 frames, but the decoder is told the first pose with it pointing away: its sign is wrong
 // from the start, far from the plane, where the gating never lets it change.
@@ -90,14 +104,7 @@ int wrong_signs_after_a_wrong_start(float reacquire_nats, float evidence_nats) {
   DecoderConfig config = noiseless(CostKind::velocity, 5);
   config.reacquire_nats = reacquire_nats;
   const ForearmTowardCamera evidence(evidence_nats);
-  FlipDecoder decoder(config);
-  decoder.add_unary_cost(&evidence);
-  decoder.set_initial_pose(wrong);
-  std::vector<PoseEstimate> out;
-  PoseEstimate e;
-  for (const Joints3& pose : truth)
-    if (decoder.push(test::project(pose), e)) out.push_back(e);
-  while (decoder.flush(e)) out.push_back(e);
+  const auto out = run_from(config, truth, wrong, evidence);
   EXPECT_EQ(out.size(), truth.size());
   return wrong_forearm_signs(out, truth);
 }
@@ -130,14 +137,7 @@ int wrong_signs_before_a_capped_entry(float reacquire_nats) {
   config.max_flips_per_transition = 0;
   config.reacquire_nats = reacquire_nats;
   const ForearmTowardCamera prior(0.5f);
-  FlipDecoder decoder(config);
-  decoder.add_unary_cost(&prior);
-  decoder.set_initial_pose(truth.front());
-  std::vector<PoseEstimate> out;
-  PoseEstimate e;
-  for (const Joints3& pose : truth)
-    if (decoder.push(test::project(pose), e)) out.push_back(e);
-  while (decoder.flush(e)) out.push_back(e);
+  auto out = run_from(config, truth, truth.front(), prior);
   EXPECT_EQ(out.size(), truth.size());
   out.resize(20);
   return wrong_forearm_signs(out, truth);
