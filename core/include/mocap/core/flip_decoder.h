@@ -40,7 +40,8 @@ std::optional<DecoderKind> decoder_from_name(std::string_view name);
 inline constexpr std::array<float, 8> kConfidenceMarginKnots{0, 0.5f, 1, 2, 4, 8, 16, 32};
 // Measured: 99% of decided signs sit beyond the last knot (no path with the other sign within
 // the trace's margin, as the prior's nats at weight 32 add up fast); the few at smaller margins
-// are near chance. The smoother's signs in the plane grow from chance to 0.74 with |dz| / sigma.
+// are near chance. The smoother's signs in the plane grow from chance to 0.75-0.85 with
+// |dz| / sigma.
 inline constexpr std::array<float, 8> kConfidenceByMargin{0.500f, 0.500f, 0.500f, 0.500f,
                                                           0.500f, 0.500f, 0.500f, 0.798f};
 inline constexpr std::array<float, 8> kConfidenceInPlane{0.500f, 0.528f, 0.565f, 0.642f,
