@@ -73,11 +73,7 @@ Command add_eval_command(CLI::App& app) {
                    "too (a re-acquisition); inf: only the gated flips")
       ->check(CLI::Range(0.0, std::numeric_limits<double>::infinity()));
   eval->add_option_function<float>(
-          "--resolution",
-          [a](float share) {
-            a->eo.decoder.geometry.resolution_share_upper = share;
-            a->eo.decoder.geometry.resolution_share_full = share;
-          },
+          "--resolution", [a](float share) { a->eo.decoder.geometry.set_resolution_share(share); },
           "links with depth below this share of sqrt(2 L noise) count as in the plane "
           "(default 0.5 upper body, 1 full)")
       ->check(CLI::Range(0.0, 4.0));

@@ -88,10 +88,7 @@ Result<nlohmann::json> run_bench(std::string_view bvh_text, const BenchOptions& 
     config.continuous_depth = options.continuous_depth;
     config.reacquire_nats = options.reacquire_nats;
     config.max_flips_per_transition = options.max_flips_per_transition;
-    if (options.resolution_share >= 0) {
-      config.geometry.resolution_share_upper = options.resolution_share;
-      config.geometry.resolution_share_full = options.resolution_share;
-    }
+    if (options.resolution_share) config.geometry.set_resolution_share(*options.resolution_share);
     const auto& unary = body == BodyKind::upper ? options.unary_upper : options.unary_full;
     j["unary_costs"] = unary.size();
     const std::string name(body_name(body));

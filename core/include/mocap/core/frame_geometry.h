@@ -53,6 +53,7 @@ struct GeometryOptions {
   float resolution_share() const {
     return body == BodyKind::upper ? resolution_share_upper : resolution_share_full;
   }
+  void set_resolution_share(float share) { resolution_share_upper = resolution_share_full = share; }
 };
 
 // Computes the frame's link vectors and depth offsets. A projection longer than the link (noise,

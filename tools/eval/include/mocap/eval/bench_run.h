@@ -1,6 +1,7 @@
 // `mocap bench`: the project's performance report on a clip, run by anyone on any machine.
 #pragma once
 
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -21,7 +22,7 @@ struct BenchOptions {
   bool evidence = true;          // simulated occlusion cues pushed with every frame
   float reacquire_nats = DecoderConfig{}.reacquire_nats;  // the decoder's default
   int max_flips_per_transition = DecoderConfig{}.max_flips_per_transition;
-  float resolution_share = -1;  // for both bodies; < 0: the decoder's defaults
+  std::optional<float> resolution_share;  // for both bodies; unset: the decoder's defaults
   // Pose costs (priors) per body, added to both decoders; not owned.
   std::vector<const UnaryCost*> unary_upper, unary_full;
 };
