@@ -106,6 +106,22 @@ TEST(Metrics, LinksNearTheImagePlaneAreNotCounted) {
   EXPECT_NEAR(s.mpjpe_mm, 6.0 / 8 * kMm, 1e-4);
 }
 
+TEST(Metrics, SignTimelineMarksEachLinkRightWrongOrUncounted) {
+  const Joints3 truth = build(mixed_offsets(), kNeck);
+  Joints3 estimate = as_estimate(truth);
+  EXPECT_EQ(sign_timeline_entry(truth, estimate, BodyKind::upper), ".+.+--..");
+  // The left forearm (30 px toward the camera) and the right upper arm (10 px away) mirrored.
+  at(estimate, Joint::left_wrist).z() -= 60;
+  at(estimate, Joint::right_elbow).z() += 20;
+  at(estimate, Joint::right_wrist).z() += 20;
+  EXPECT_EQ(sign_timeline_entry(truth, estimate, BodyKind::upper), ".+.X-x..");
+  EXPECT_EQ(sign_outcome(truth, estimate, link::left_forearm), SignOutcome::wrong);
+  EXPECT_EQ(sign_outcome(truth, estimate, link::head), SignOutcome::not_counted);
+  MetricsAccumulator acc(BodyKind::upper, kMm);
+  acc.add(truth, estimate);
+  EXPECT_DOUBLE_EQ(acc.summary().flip_accuracy, 0.5);
+}
+
 TEST(Metrics, MirroredDepthsOfAPlanarPoseAreAllFlipsButARotationAway) {
   MetricsAccumulator acc(BodyKind::upper, kMm);
   const Joints3 truth = build(planar_offsets(), kNeck);

@@ -99,6 +99,10 @@ Command add_eval_command(CLI::App& app) {
   a->priors.add_to(*eval);
   eval->add_flag("--no-baselines", [a](std::int64_t) { a->eo.baselines = false; },
                  "skip the baselines");
+  eval->add_flag("--sign-timeline", a->eo.sign_timeline,
+                 "add sign_timeline to the JSON: per frame, one character per link ('.' near the "
+                 "image plane, '+'/'-' right toward/away, 'X'/'x' wrong where the truth is "
+                 "toward/away)");
   eval->add_flag("--json", a->json, "print the full result as JSON");
   return {eval, [a] { return run_eval_command(*a); }};
 }

@@ -1,10 +1,12 @@
 // `mocap prior-score`: how much a prior knows about depth signs on its own, without a decoder:
 // on each clip's true, noise-free 3D poses (the scene protocol), per frame,
-//  - one_link: share of link-frames where the true pose costs less than the true pose with only
+//  - one_link (and one_link_by_link, per link): share of link-frames where the true pose costs less
+//  than the true pose with only
 //    that link's sign flipped (the prior's answer when every other sign is known);
 //  - argmax: share of link-frames whose sign is right in the cheapest of all 2^links sign
 //    combinations (the prior alone, every sign unknown; ties go to the lowest mask).
 // Counted over link-frames at least 0.1 of their length out of the image plane, as in mocap eval.
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -59,6 +61,7 @@ int run_prior_score(PriorScoreArgs& a) {
     auto scene = make_scene(model_positions(*clip, *map), clip->frame_time, so);
     if (!scene) return fail(path + ": scene: " + scene.error());
     std::int64_t one_right = 0, arg_right = 0, counted = 0;
+    std::array<std::int64_t, kMaxLinks> link_one{}, link_counted{};
     for (const Joints3& t : scene->truth) {
       FrameGeometry g;
       g.height_px = static_cast<float>(kSubjectHeightPx);
@@ -84,8 +87,8 @@ int run_prior_score(PriorScoreArgs& a) {
       }
       for (int l = 0; l < links; ++l) {
         if (!(out_of_plane >> l & 1U)) continue;
-        ++counted;
-        if (true_cost < cost(static_cast<FlipMask>(truth ^ 1U << l))) ++one_right;
+        ++counted, ++link_counted[l];
+        if (true_cost < cost(static_cast<FlipMask>(truth ^ 1U << l))) ++one_right, ++link_one[l];
         if (!((best ^ truth) >> l & 1U)) ++arg_right;
       }
     }
@@ -93,8 +96,15 @@ int run_prior_score(PriorScoreArgs& a) {
     const double one = static_cast<double>(one_right) / n, arg = static_cast<double>(arg_right) / n;
     sum_one += one;
     sum_arg += arg;
+    nlohmann::json by_link = nlohmann::json::object();
+    for (int l = 0; l < links; ++l) {
+      if (link_counted[l] == 0) continue;
+      by_link[link_name(l)] =
+          static_cast<double>(link_one[l]) / static_cast<double>(link_counted[l]);
+    }
     report["clips"].push_back({{"clip", path.substr(path.find_last_of('/') + 1)},
                                {"one_link", one},
+                               {"one_link_by_link", by_link},
                                {"argmax", arg},
                                {"link_frames", counted}});
   }

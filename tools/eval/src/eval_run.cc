@@ -257,6 +257,12 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
   j["decoder_stats"] = stats_json(stats);
   j["depth"] = config.continuous_depth ? "continuous" : "clamp";
   if (!evidence_report.is_null()) j["evidence"] = evidence_report;
+  if (options.sign_timeline) {
+    nlohmann::json timeline = nlohmann::json::array();
+    for (std::size_t i = 0; i < online.size(); ++i)
+      timeline.push_back(sign_timeline_entry(scene->truth[i], online[i].joints, body));
+    j["sign_timeline"] = std::move(timeline);
+  }
   j["calibration"] = calibration_json(*scene, online, body);
   report_lengths(*scene, lengths, body, j);
   double confidence = 0;

@@ -31,6 +31,31 @@ nlohmann::json number_or_null(double x) {
 
 }  // namespace
 
+SignOutcome sign_outcome(const Joints3& truth, const Joints3& estimate, int link) {
+  const int parent = index(kLinks[link].parent);
+  const int child = index(kLinks[link].child);
+  const Eigen::Vector3d d = (truth[child] - truth[parent]).cast<double>();
+  // Near the image plane the sign is meaningless (the reconstruction gives such links one
+  // state), so those link-frames are not counted. A zero offset is never counted.
+  if (d.z() == 0 || std::abs(d.z()) < kFlipMinDepthShare * d.norm())
+    return SignOutcome::not_counted;
+  const double estimated_dz = static_cast<double>(estimate[child].z()) - estimate[parent].z();
+  return sign(estimated_dz) == sign(d.z()) ? SignOutcome::right : SignOutcome::wrong;
+}
+
+std::string sign_timeline_entry(const Joints3& truth, const Joints3& estimate, BodyKind body) {
+  std::string out(static_cast<std::size_t>(link_count(body)), '.');
+  for (int l = 0; l < link_count(body); ++l) {
+    const bool toward = truth[index(kLinks[l].child)].z() > truth[index(kLinks[l].parent)].z();
+    switch (sign_outcome(truth, estimate, l)) {
+      case SignOutcome::not_counted: break;
+      case SignOutcome::right: out[static_cast<std::size_t>(l)] = toward ? '+' : '-'; break;
+      case SignOutcome::wrong: out[static_cast<std::size_t>(l)] = toward ? 'X' : 'x'; break;
+    }
+  }
+  return out;
+}
+
 MetricsAccumulator::MetricsAccumulator(BodyKind body, double mm_per_px)
     : body_(body), mm_per_px_(mm_per_px) {}
 
@@ -39,16 +64,13 @@ void MetricsAccumulator::add(const Joints3& truth, const Joints3& estimate) {
   ++frames_;
 
   for (int l = 0; l < link_count(body_); ++l) {
-    const int parent = index(kLinks[l].parent);
-    const int child = index(kLinks[l].child);
-    const Eigen::Vector3d d = (truth[child] - truth[parent]).cast<double>();
-    // Near the image plane the sign is meaningless (the reconstruction gives such links one
-    // state), so those link-frames are not counted. A zero offset is never counted.
-    if (d.z() == 0 || std::abs(d.z()) < kFlipMinDepthShare * d.norm()) continue;
-    const double estimated_dz = static_cast<double>(estimate[child].z()) - estimate[parent].z();
+    const SignOutcome outcome = sign_outcome(truth, estimate, l);
+    if (outcome == SignOutcome::not_counted) continue;
     ++flip_count_[l];
-    if (estimated_dz == 0) ++flip_undecided_;  // projection as long as the link: no sign
-    if (sign(estimated_dz) == sign(d.z())) ++flip_right_[l];
+    // A projection as long as the link: no sign at all.
+    if (estimate[index(kLinks[l].child)].z() == estimate[index(kLinks[l].parent)].z())
+      ++flip_undecided_;
+    if (outcome == SignOutcome::right) ++flip_right_[l];
   }
 
   for (int j = 0; j < joints; ++j) {

@@ -30,6 +30,8 @@ struct EvalOptions {
   EvidenceMode evidence = EvidenceMode::none;
   EvidenceSimOptions evidence_sim{};
   bool baselines = true;
+  // Adds "sign_timeline": per frame, the online decoder's signs (sign_timeline_entry, metrics.h).
+  bool sign_timeline = false;
   // Pose costs (priors) added to every candidate of the decoder and of the batch baseline; not
   // owned, they must outlive run_eval.
   std::vector<const UnaryCost*> unary_costs;

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <optional>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -14,6 +15,16 @@ namespace mocap::eval {
 // A link-frame counts for flip accuracy only if its true depth offset is at least this share of
 // its true 3D length: nearer the image plane both signs give nearly the same pose.
 inline constexpr double kFlipMinDepthShare = 0.1;
+
+// One link-frame's depth sign, as flip accuracy sees it.
+enum class SignOutcome { not_counted, right, wrong };
+SignOutcome sign_outcome(const Joints3& truth, const Joints3& estimate, int link);
+
+// One frame's signs as text, one character per link of the body (kLinks order): '.' not counted
+// (near the image plane), '+' / '-' right with the true sign toward / away from the camera,
+// 'X' / 'x' wrong where the true sign is toward / away. For reading where signs go wrong
+// (`mocap eval --sign-timeline`).
+std::string sign_timeline_entry(const Joints3& truth, const Joints3& estimate, BodyKind body);
 
 struct LinkFlipStats {
   int count = 0;        // link-frames counted (true |dz| >= kFlipMinDepthShare * length)
