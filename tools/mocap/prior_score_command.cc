@@ -1,8 +1,8 @@
 // `mocap prior-score`: how much a prior knows about depth signs on its own, without a decoder:
 // on each clip's true, noise-free 3D poses (the scene protocol), per frame,
-//  - one_link (and one_link_by_link, per link): share of link-frames where the true pose costs less
-//  than the true pose with only
-//    that link's sign flipped (the prior's answer when every other sign is known);
+//  - one_link (one_link_by_link: per link): share of link-frames where the true pose costs less
+//    than the true pose with only that link's sign flipped (the prior's answer when every other
+//    sign is known);
 //  - argmax: share of link-frames whose sign is right in the cheapest of all 2^links sign
 //    combinations (the prior alone, every sign unknown; ties go to the lowest mask).
 // Counted over link-frames at least 0.1 of their length out of the image plane, as in mocap eval.
