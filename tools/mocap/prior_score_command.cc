@@ -5,9 +5,11 @@
 //    sign is known);
 //  - argmax: share of link-frames whose sign is right in the cheapest of all 2^links sign
 //    combinations (the prior alone, every sign unknown; ties go to the lowest mask).
-// Counted over link-frames at least 0.1 of their length out of the image plane, as in mocap eval.
+// Counted over link-frames at least kFlipMinDepthShare of their length out of the image plane, as
+// in mocap eval.
 #include <array>
 #include <memory>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -18,6 +20,7 @@
 #include "mocap/core/pose_prior.h"
 #include "mocap/core/scene.h"
 #include "mocap/core/skeleton_map.h"
+#include "mocap/eval/metrics.h"
 #include "mocap/eval/prior_file.h"
 
 namespace mocap::cli {
@@ -60,7 +63,7 @@ int run_prior_score(PriorScoreArgs& a) {
     so.yaw_deg = a.yaw;
     auto scene = make_scene(model_positions(*clip, *map), clip->frame_time, so);
     if (!scene) return fail(path + ": scene: " + scene.error());
-    std::int64_t one_right = 0, arg_right = 0, counted = 0;
+    std::int64_t arg_right = 0;
     std::array<std::int64_t, kMaxLinks> link_one{}, link_counted{};
     for (const Joints3& t : scene->truth) {
       FrameGeometry g;
@@ -71,7 +74,8 @@ int run_prior_score(PriorScoreArgs& a) {
         const Eigen::Vector3f d = t[index(kLinks[l].child)] - t[index(kLinks[l].parent)];
         g.d2[l] = d.head<2>();
         g.dz[l] = g.dz_seen[l] = std::abs(d.z());
-        if (g.dz[l] >= 0.1f * d.norm()) out_of_plane = static_cast<std::uint16_t>(out_of_plane | 1U << l);
+        if (g.dz[l] >= eval::kFlipMinDepthShare * d.norm())
+          out_of_plane = static_cast<std::uint16_t>(out_of_plane | 1U << l);
       }
       const auto cost = [&](FlipMask m) {
         const Joints3 pose = pose_from_mask(g, m, body);
@@ -87,11 +91,15 @@ int run_prior_score(PriorScoreArgs& a) {
       }
       for (int l = 0; l < links; ++l) {
         if (!(out_of_plane >> l & 1U)) continue;
-        ++counted, ++link_counted[l];
-        if (true_cost < cost(static_cast<FlipMask>(truth ^ 1U << l))) ++one_right, ++link_one[l];
+        ++link_counted[l];
+        if (true_cost < cost(static_cast<FlipMask>(truth ^ 1U << l))) ++link_one[l];
         if (!((best ^ truth) >> l & 1U)) ++arg_right;
       }
     }
+    const std::int64_t counted =
+        std::accumulate(link_counted.begin(), link_counted.end(), std::int64_t{0});
+    const std::int64_t one_right =
+        std::accumulate(link_one.begin(), link_one.end(), std::int64_t{0});
     const double n = static_cast<double>(std::max<std::int64_t>(counted, 1));
     const double one = static_cast<double>(one_right) / n, arg = static_cast<double>(arg_right) / n;
     sum_one += one;
