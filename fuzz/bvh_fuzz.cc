@@ -53,7 +53,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (const auto body : {mocap::BodyKind::upper, mocap::BodyKind::full}) {
     auto map = mocap::map_skeleton(*clip, body);
     if (map.ok() && clip->frames > 0) {
-      const mocap::Joints3 joints = mocap::pick_model_joints(*map, world);
+      const mocap::Joints3 joints = mocap::pick_model_joints(*map, world, rotations);
       static_cast<void>(joints);
     }
   }

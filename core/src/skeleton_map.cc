@@ -12,6 +12,15 @@ namespace {
 constexpr int kMaxCandidates = 3;
 constexpr std::size_t kMaxListedNames = 200;  // clip joint names quoted in an error message
 
+// Head joint to top of the head, as a share of the bone chain (sum of OFFSET lengths) from the
+// head joint to the left ankle, in the skeletons that give the top as the head's End Site: the
+// 32 MotionBuilder clips of cmu_more measure 0.069-0.072 (median 0.070); Bandai-Namco's
+// dataset-1 bye, byebye and guide (10 cm End Site) 0.074. Skeletons without it put the head
+// point at the skull's base (Bandai-Namco's other clips, 5.6 cm above the neck at 1.70 m; the
+// Daz head, about the same), so the top moves up by 7 % of the body, and the neck-head link
+// then points as it does in the prior's other training clips.
+constexpr double kHeadTopShareOfChain = 0.070;
+
 struct Convention {
   std::string_view name;
   // Clip joint names for each model joint (Joint order), best first; "" = no more candidates.
@@ -37,12 +46,14 @@ struct Convention {
 //  - Daz/Poser (cgspeed Daz conversions and the three.js example clips): "lShldr" is the
 //    glenohumeral joint, "lCollar" the clavicle; "neck" is a child of chest like the collars, so
 //    rigid with them, ~5 units (cm) above the shoulders' midpoint. The cgspeed Daz head has no
-//    End Site (only eye joints below it), so the head is the "head" joint, ~7 cm above the neck;
-//    three.js's cut-down pirouette.bvh has no head joint at all, only a neck End Site.
+//    End Site (only eye joints below it): the "head" joint is ~7 cm above the neck, and the top
+//    of the head is placed above it (kHeadTopShareOfChain). A cut-down three.js clip with no
+//    head joint at all maps its neck End Site.
 //  - Bandai-Namco: "Shoulder_L" is the clavicle, "UpperArm_L" the glenohumeral joint. "Neck" and
 //    the clavicles both hang off Chest but from different points, so neck-to-shoulder lengths
 //    vary with the clavicle rotation (up to ~20 % in the dance clip); no joint does better. The
-//    root "joint_Root" stays at the origin and "Hips" carries the translation.
+//    root "joint_Root" stays at the origin and "Hips" carries the translation. The head's End
+//    Site is 10 cm long in three clips and of zero length in the other five (kHeadTopShareOfChain).
 constexpr std::array<Convention, 5> kConventions{{
     {"cgspeed MotionBuilder",
      {{{"Head:end", "Head"},
@@ -248,6 +259,41 @@ std::string unknown_clip_joint(const BvhClip& clip, const NameIndex& names, std:
   return "no joint " + quoted(name) + " in the clip";
 }
 
+// Sum of the OFFSET lengths on the path between joints a and b (through their common ancestor).
+double chain_length(const BvhClip& clip, int a, int b) {
+  std::vector<int> up_from_a;
+  for (int j = a; j >= 0; j = clip.joints[static_cast<std::size_t>(j)].parent) {
+    up_from_a.push_back(j);
+  }
+  double length = 0;
+  int j = b;
+  while (j >= 0 && std::find(up_from_a.begin(), up_from_a.end(), j) == up_from_a.end()) {
+    length += clip.joints[static_cast<std::size_t>(j)].offset.norm();
+    j = clip.joints[static_cast<std::size_t>(j)].parent;
+  }
+  for (const int k : up_from_a) {
+    if (k == j) break;
+    length += clip.joints[static_cast<std::size_t>(k)].offset.norm();
+  }
+  return length;
+}
+
+// SkeletonMap::head_top_offset for a head mapped by the table (see skeleton_map.h).
+Eigen::Vector3d missing_head_top(const BvhClip& clip, const SkeletonMap& map) {
+  const int head = map.source[static_cast<std::size_t>(index(Joint::head))];
+  const int ankle = map.source[static_cast<std::size_t>(index(Joint::left_ankle))];
+  if (head < 0 || ankle < 0) return Eigen::Vector3d::Zero();
+  const BvhJoint& point = clip.joints[static_cast<std::size_t>(head)];
+  if (point.end_site && point.offset.norm() > 0) return Eigen::Vector3d::Zero();
+  const int joint = point.end_site ? point.parent : head;  // the joint the point turns with
+  if (joint < 0) return Eigen::Vector3d::Zero();
+  // In BVH every joint's frame is its parent's at rest, so the bone into the head joint has its
+  // OFFSET's direction in the head's own frame too.
+  const Eigen::Vector3d bone = clip.joints[static_cast<std::size_t>(joint)].offset;
+  if (bone.norm() == 0) return Eigen::Vector3d::Zero();
+  return bone.normalized() * (kHeadTopShareOfChain * chain_length(clip, joint, ankle));
+}
+
 }  // namespace
 
 Result<SkeletonMap> map_skeleton(
@@ -268,6 +314,7 @@ Result<SkeletonMap> map_skeleton(
     }
   }
   map.source = best.source;
+  map.head_top_offset = missing_head_top(clip, map);
 
   std::string problems;
   bool unknown_model_joint = false;
@@ -282,7 +329,10 @@ Result<SkeletonMap> map_skeleton(
     if (source < 0) {
       problems += (problems.empty() ? "" : "; ") + unknown_clip_joint(clip, names, clip_name);
     }
-    if (joint && source >= 0) map.source[static_cast<std::size_t>(index(*joint))] = source;
+    if (joint && source >= 0) {
+      map.source[static_cast<std::size_t>(index(*joint))] = source;
+      if (*joint == Joint::head) map.head_top_offset.setZero();
+    }
   }
   if (!problems.empty()) {
     std::string message = "bad skeleton overrides: " + problems + ".";
@@ -307,12 +357,18 @@ Result<SkeletonMap> map_skeleton(
   return map;
 }
 
-Joints3 pick_model_joints(const SkeletonMap& map, const std::vector<Eigen::Vector3d>& world) {
+Joints3 pick_model_joints(const SkeletonMap& map, const std::vector<Eigen::Vector3d>& world,
+                          const std::vector<Eigen::Matrix3d>& world_rotation) {
   Joints3 out;
   for (std::size_t j = 0; j < out.size(); ++j) {
     const int source = map.source[j];
     if (source >= 0 && static_cast<std::size_t>(source) < world.size()) {
-      out[j] = world[static_cast<std::size_t>(source)].cast<float>();
+      Eigen::Vector3d p = world[static_cast<std::size_t>(source)];
+      if (j == static_cast<std::size_t>(index(Joint::head)) && !map.head_top_offset.isZero() &&
+          static_cast<std::size_t>(source) < world_rotation.size()) {
+        p += world_rotation[static_cast<std::size_t>(source)] * map.head_top_offset;
+      }
+      out[j] = p.cast<float>();
     } else {
       out[j].setConstant(std::numeric_limits<float>::quiet_NaN());
     }
@@ -327,7 +383,7 @@ std::vector<Joints3> model_positions(const BvhClip& clip, const SkeletonMap& map
   std::vector<Eigen::Matrix3d> world_rotation;
   for (int f = 0; f < clip.frames; ++f) {
     forward_kinematics(clip, f, world, world_rotation);
-    out.push_back(pick_model_joints(map, world));
+    out.push_back(pick_model_joints(map, world, world_rotation));
   }
   return out;
 }

@@ -47,11 +47,12 @@ TEST(FrameGeometry, NoiseRaisesThePlaneThreshold) {
 }
 
 TEST(FrameGeometry, TheUpperBodysPlaneIsHalfWhatTheNoiseAloneWouldMakeIt) {
-  // A forearm 15 px out of the plane (58 px long) at 4 px noise: sqrt(2 L sigma) = 21.5 px, so it
-  // is two-state at the upper body's default share (0.5: 10.8 px), one-state at share 1 (the
-  // full body's default).
+  // A forearm 11.5 px out of the plane (57 px long) at 4 px noise: sqrt(2 L sigma) = 21.4 px, so
+  // it is two-state at the upper body's default share (0.5: 10.7 px), one-state at the full
+  // body's (0.6: 12.8 px) and at share 1.
   Joints3 pose = test::standing_pose();
-  pose[index(Joint::left_wrist)] = pose[index(Joint::left_elbow)] + Eigen::Vector3f(0, -56.0f, 15);
+  pose[index(Joint::left_wrist)] =
+      pose[index(Joint::left_elbow)] + Eigen::Vector3f(0, -56.0f, 11.5f);
   const Joints2 px = test::project(pose);
   const auto two_state = [&](const GeometryOptions& o) {
     return (make_geometry(px, lengths_of(pose), o).two_state_mask >> link::left_forearm & 1U) != 0;

@@ -306,13 +306,52 @@ TEST(ModelPositions, AreTheForwardKinematicsOfTheMappedJoints) {
   EXPECT_LT(p[index(Joint::left_ankle)].y(), p[index(Joint::left_knee)].y());
 }
 
+// Daz heads have no End Site and five Bandai-Namco clips one of zero length: the top of the head
+// is then placed along the head bone, 0.070 of the head-to-left-ankle bone chain from the head
+// joint, and turns with the head.
+TEST(MapSkeleton, PlacesTheTopOfTheHeadWhereTheClipGivesNone) {
+  // humanoid(): head bone 10, neck 25, spine 20 up to the waist; hip sqrt(10^2 + 5^2), knee 45,
+  // ankle 45 down from it.
+  const double chain = 10 + 25 + 20 + std::sqrt(125.0) + 45 + 45;
+  const auto top = static_cast<float>(0.070 * chain);
+  const std::array<std::string, kJointCount> daz{
+      "head", "neck",   "lShldr", "rShldr", "lForeArm", "rForeArm", "lHand", "rHand",
+      "hip",  "lThigh", "rThigh", "lShin",  "rShin",    "lFoot",    "rFoot"};
+  std::array<std::string, kJointCount> bandai{
+      "Head:end",   "Neck",       "UpperArm_L", "UpperArm_R", "LowerArm_L",
+      "LowerArm_R", "Hand_L",     "Hand_R",     "Hips",       "UpperLeg_L",
+      "UpperLeg_R", "LowerLeg_L", "LowerLeg_R", "Foot_L",     "Foot_R"};
+  std::vector<SpecJoint> zero_end = humanoid(bandai, "Head");
+  zero_end[4].offset.setZero();
+  for (BvhClip clip : {make_clip(humanoid(daz, "")), make_clip(zero_end)}) {
+    const auto map = map_skeleton(clip, BodyKind::full);
+    ASSERT_TRUE(map.ok()) << map.error();
+    SCOPED_TRACE(std::string(map->convention));
+    EXPECT_NEAR((map->head_top_offset - Eigen::Vector3d(0, 0.070 * chain, 0)).norm(), 0, 1e-9);
+    // The head joint (file index 3) turned 90 degrees about z: its up turns to -x.
+    clip.values[9] = 90;
+    const std::vector<Joints3> pos = model_positions(clip, *map);
+    const Eigen::Vector3f skull(0, 155, 0);  // waist 100 + spine 20 + neck 25 + head bone 10
+    EXPECT_LT((pos[0][index(Joint::head)] - skull - Eigen::Vector3f(-top, 0, 0)).norm(), 1e-3f);
+    // A head the user names is taken as it is.
+    const auto named =
+        map_skeleton(clip, BodyKind::full, {{"head", mapped_name(clip, *map, Joint::head)}});
+    ASSERT_TRUE(named.ok()) << named.error();
+    EXPECT_TRUE(named->head_top_offset.isZero());
+  }
+  bandai[0] = "Head:end";
+  const auto given = map_skeleton(make_clip(humanoid(bandai, "Head")), BodyKind::full);
+  ASSERT_TRUE(given.ok()) << given.error();
+  EXPECT_TRUE(given->head_top_offset.isZero());
+}
+
 TEST(PickModelJoints, GivesNaNForUnmappedOrOutOfRangeSources) {
   SkeletonMap map;
   map.source.fill(-1);
   map.source[0] = 1;
   map.source[1] = 5;
   const std::vector<Eigen::Vector3d> world{{0, 0, 0}, {1, 2, 3}};
-  const Joints3 p = pick_model_joints(map, world);
+  const Joints3 p = pick_model_joints(map, world, {});
   EXPECT_EQ(p[0], Eigen::Vector3f(1, 2, 3));
   EXPECT_TRUE(std::isnan(p[1].x()));
   EXPECT_TRUE(std::isnan(p[14].z()));

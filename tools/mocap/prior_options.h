@@ -1,5 +1,5 @@
 // The --prior / --prior-weight / --anatomy / --anatomy-weight options shared by `mocap eval` and
-// `mocap track-eval`: the learned prior (weight 32, chosen on training clips, docs/PRIOR.md) and
+// `mocap track-eval`: the learned prior (weight 64, chosen on training clips, docs/PRIOR.md) and
 // the anatomical priors, owned here and handed to the decoders as unary costs.
 #pragma once
 
@@ -18,7 +18,7 @@ namespace mocap::cli {
 
 struct PriorOptions {
   std::string prior_path;
-  float prior_weight = 32.0f;  // with re-acquisition (DecoderConfig::reacquire_nats)
+  float prior_weight = 64.0f;  // with re-acquisition (DecoderConfig::reacquire_nats)
   bool anatomy = false;
   float anatomy_weight = 1.0f;
   PosePrior prior;

@@ -39,21 +39,20 @@ std::optional<DecoderKind> decoder_from_name(std::string_view name);
 // truth and none, 1 px; never on the held-out clips).
 inline constexpr std::array<float, 8> kConfidenceMarginKnots{0, 0.5f, 1, 2, 4, 8, 16, 32};
 // Measured: 99% of decided signs sit beyond the last knot (no path with the other sign within
-// the trace's margin, as the prior's nats at weight 32 add up fast); the few at smaller margins
-// are near chance. The smoother's signs in the plane grow from chance to 0.75-0.85 with
-// |dz| / sigma.
-inline constexpr std::array<float, 8> kConfidenceByMargin{0.500f, 0.500f, 0.500f, 0.500f,
-                                                          0.500f, 0.500f, 0.500f, 0.798f};
-inline constexpr std::array<float, 8> kConfidenceInPlane{0.500f, 0.528f, 0.565f, 0.642f,
-                                                         0.745f, 0.745f, 0.761f, 0.850f};
+// the trace's margin, as the prior's nats at weight 64 add up fast); the few at smaller margins
+// are near chance. The smoother's signs in the plane grow from chance to 0.78 with |dz| / sigma.
+inline constexpr std::array<float, 8> kConfidenceByMargin{0.500f, 0.500f, 0.503f, 0.503f,
+                                                          0.503f, 0.520f, 0.520f, 0.812f};
+inline constexpr std::array<float, 8> kConfidenceInPlane{0.500f, 0.556f, 0.603f, 0.691f,
+                                                         0.777f, 0.777f, 0.777f, 0.777f};
 // Per body (upper, full) and link, for decided signs beyond the last knot. Links differ more than
 // margins do: the head's and the right clavicle's signs are right far less often than the
 // forearms' or the shanks'. (The upper row's leg entries are never read.)
 inline constexpr std::array<std::array<float, kMaxLinks>, 2> kConfidenceByLink{{
-    {0.560f, 0.780f, 0.813f, 0.807f, 0.713f, 0.749f, 0.840f, 0.617f, 0.833f, 0.857f, 0.875f, 0.867f,
-     0.917f, 0.899f},
-    {0.550f, 0.823f, 0.823f, 0.806f, 0.764f, 0.773f, 0.852f, 0.726f, 0.833f, 0.857f, 0.875f, 0.867f,
-     0.917f, 0.899f},
+    {0.650f, 0.797f, 0.823f, 0.809f, 0.739f, 0.775f, 0.843f, 0.663f, 0.820f, 0.839f, 0.903f, 0.890f,
+     0.935f, 0.915f},
+    {0.602f, 0.826f, 0.832f, 0.804f, 0.763f, 0.782f, 0.854f, 0.717f, 0.820f, 0.839f, 0.903f, 0.890f,
+     0.935f, 0.915f},
 }};
 
 struct DecoderConfig {
@@ -85,9 +84,11 @@ struct DecoderConfig {
   // image that 2D alone cannot tell apart). This lets a prior that disagrees with the path for
   // several frames correct a sign far from the image plane. Exact: a layer of the search (every
   // previous node seen through any set of such changes), in fixed memory. Infinity: off.
-  // 128, with the learned prior at weight 32: chosen jointly on training clips (cmu_more, the
-  // split of scripts/prior-weight; scripts/reacquire-sweep), flat from 32 to 1024 within 0.01-0.02.
-  float reacquire_nats = 128.0f;
+  // 1024, with the learned prior at weight 64: chosen jointly on training clips (cmu_more, the
+  // split of scripts/prior-weight; scripts/reacquire-sweep, mean of the four body x init
+  // conditions): 128 / 32 (the earlier choice) 0.784, 256 / 32 0.791, 512 / 64 0.796, 1024 / 64
+  // 0.801, flat within 0.002 from there to 16384 and from weight 48 to 96 (docs/PRIOR.md).
+  float reacquire_nats = 1024.0f;
   // Capacity of one layer (candidates of one frame, or pairs of them for second-order costs).
   int max_layer_nodes = 1 << 16;
   // Depth as a continuous signed quantity per link (depth_model.h): the output depth of every

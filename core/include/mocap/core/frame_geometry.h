@@ -43,13 +43,16 @@ struct GeometryOptions {
   // That depth, sqrt(2 L sigma), is scaled by a share (per body) before it is compared. Below 1
   // the search decides the signs of links nearer the plane too, where the 2D length says little
   // but the learned prior still does. Chosen on training clips only (scripts/reacquire-sweep
-  // --reacquire 128 --weights 32 --extra '--resolution R', R = 1, 0.75, 0.5, 0.25, 0): at 0.5
-  // flip accuracy +0.011 to +0.015 upper body and +0.002 to +0.010 full, no more below 0.5.
-  // It doubles the nodes: upper body 33 -> 57 us a frame, full 367 -> 924 us (mocap bench
-  // --resolution R), which would break the full body's 1,000 frames/s. So 0.5 for the upper
-  // body and 1 for the full body. Without a prior it did not help (docs/ACCURACY.md, "Failed").
+  // --extra '--resolution R'). Upper body (re-acquisition 128 nats, prior weight 32, the
+  // defaults then): R = 1, 0.75, 0.5, 0.25, 0 gave +0.011 to +0.015 at 0.5 and no more below it
+  // (33 -> 57 us a frame). Full body (--reacquire 1024 --weights 64, the defaults now), flip
+  // accuracy init none / truth: R = 1 0.798 / 0.826, 0.75 0.803 / 0.837, 0.6 0.807 / 0.837,
+  // 0.5 0.811 / 0.838, while its nodes grow 4,806 -> 9,222 -> 11,334 -> 12,858 and its decode
+  // 380 -> 630 -> 750 -> 830-1,120 us a frame (mocap bench, two runs). 0.6 is the lowest share
+  // that keeps the full body's decode inside three quarters of its 1 ms (1,000 frames/s).
+  // Without a prior it did not help (docs/ACCURACY.md, "Failed").
   float resolution_share_upper = 0.5f;
-  float resolution_share_full = 1.0f;
+  float resolution_share_full = 0.6f;
   float resolution_share() const {
     return body == BodyKind::upper ? resolution_share_upper : resolution_share_full;
   }
