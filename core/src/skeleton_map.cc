@@ -16,9 +16,9 @@ constexpr std::size_t kMaxListedNames = 200;  // clip joint names quoted in an e
 // head joint to the left ankle, in the skeletons that give the top as the head's End Site: the
 // 32 MotionBuilder clips of cmu_more measure 0.069-0.072 (median 0.070); Bandai-Namco's
 // dataset-1 bye, byebye and guide (10 cm End Site) 0.074. Skeletons without it put the head
-// point at the skull's base (Bandai-Namco's other clips, 5.6 cm above the neck at 1.70 m; the
-// Daz head, about the same), so the top moves up by 7 % of the body, and the neck-head link
-// then points as it does in the prior's other training clips.
+// point at the skull's base (Bandai-Namco's other clips, 6.5 cm above their neck joint; the Daz
+// head, 7 cm above its neck), so the top moves up by about 7 % of the body's height, and the
+// neck-head link then points as it does in the prior's other training clips.
 constexpr double kHeadTopShareOfChain = 0.070;
 
 struct Convention {
@@ -259,17 +259,22 @@ std::string unknown_clip_joint(const BvhClip& clip, const NameIndex& names, std:
   return "no joint " + quoted(name) + " in the clip";
 }
 
+// A joint's parent, or -1 for a root. A parent must precede its child (parse_bvh checks it; a
+// hand-built clip that breaks it is read as a root, as forward_kinematics does, so no walk loops).
+int parent_of(const BvhClip& clip, int j) {
+  const int p = clip.joints[static_cast<std::size_t>(j)].parent;
+  return p < j ? p : -1;
+}
+
 // Sum of the OFFSET lengths on the path between joints a and b (through their common ancestor).
 double chain_length(const BvhClip& clip, int a, int b) {
   std::vector<int> up_from_a;
-  for (int j = a; j >= 0; j = clip.joints[static_cast<std::size_t>(j)].parent) {
-    up_from_a.push_back(j);
-  }
+  for (int j = a; j >= 0; j = parent_of(clip, j)) up_from_a.push_back(j);
   double length = 0;
   int j = b;
   while (j >= 0 && std::find(up_from_a.begin(), up_from_a.end(), j) == up_from_a.end()) {
     length += clip.joints[static_cast<std::size_t>(j)].offset.norm();
-    j = clip.joints[static_cast<std::size_t>(j)].parent;
+    j = parent_of(clip, j);
   }
   for (const int k : up_from_a) {
     if (k == j) break;
@@ -285,7 +290,7 @@ Eigen::Vector3d missing_head_top(const BvhClip& clip, const SkeletonMap& map) {
   if (head < 0 || ankle < 0) return Eigen::Vector3d::Zero();
   const BvhJoint& point = clip.joints[static_cast<std::size_t>(head)];
   if (point.end_site && point.offset.norm() > 0) return Eigen::Vector3d::Zero();
-  const int joint = point.end_site ? point.parent : head;  // the joint the point turns with
+  const int joint = point.end_site ? parent_of(clip, head) : head;  // the point turns with it
   if (joint < 0) return Eigen::Vector3d::Zero();
   // In BVH every joint's frame is its parent's at rest, so the bone into the head joint has its
   // OFFSET's direction in the head's own frame too.

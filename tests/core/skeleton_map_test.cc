@@ -343,6 +343,13 @@ TEST(MapSkeleton, PlacesTheTopOfTheHeadWhereTheClipGivesNone) {
   const auto given = map_skeleton(make_clip(humanoid(bandai, "Head")), BodyKind::full);
   ASSERT_TRUE(given.ok()) << given.error();
   EXPECT_TRUE(given->head_top_offset.isZero());
+  // A hand-built clip whose head is its own parent is read as if the head were a root, so the
+  // walk up the chain ends.
+  BvhClip loop = make_clip(humanoid(daz, ""));
+  loop.joints[3].parent = 3;
+  const auto looped = map_skeleton(loop, BodyKind::full);
+  ASSERT_TRUE(looped.ok()) << looped.error();
+  EXPECT_TRUE(looped->head_top_offset.allFinite());
 }
 
 TEST(PickModelJoints, GivesNaNForUnmappedOrOutOfRangeSources) {
