@@ -477,7 +477,7 @@ static inline void relax_key(float value, std::int64_t key, float& best, std::in
 }
 
 // One step of the re-acquisition transform: entries a[i] and d[i] differ in one link's sign,
-// so each may be reached from the other at c. It took a third of the full body's decode time
+// so each may be reached from the other at c. It took about a quarter of a full-body frame
 // (perf, share 0.5). The 64-bit minimum vectorises with AVX2 only, so x86-64 builds carry an
 // AVX2 clone chosen at load time (baseline x86-64 has no 64-bit compare); aarch64's NEON has one.
 #if defined(__x86_64__) && defined(__GNUC__)
