@@ -43,6 +43,13 @@ add_test(NAME mocap_cli.eval_with_priors COMMAND mocap eval --bvh ${MOCAP_FIXTUR
 set_tests_properties(mocap_cli.eval_with_priors PROPERTIES PASS_REGULAR_EXPRESSION "\"flip_accuracy\"")
 add_test(NAME mocap_cli.prior_train_on_fixture COMMAND mocap prior-train --bvh ${MOCAP_FIXTURES_DIR}/cmu_02_03_excerpt.bvh --out ${CMAKE_BINARY_DIR}/fixture_prior.bin)
 set_tests_properties(mocap_cli.prior_train_on_fixture PROPERTIES PASS_REGULAR_EXPRESSION "\"frames\"")
+# `mocap prior-score`: the shipped prior alone tells most signs of a training excerpt's true
+# poses (one link at a time, the others known), and there must be something to score.
+add_test(NAME mocap_cli.prior_score_on_fixture COMMAND mocap prior-score --bvh ${MOCAP_FIXTURES_DIR}/cmu_131_01_excerpt.bvh
+         --prior ${PROJECT_SOURCE_DIR}/data/prior/cmu_pose_prior.bin --body upper)
+set_tests_properties(mocap_cli.prior_score_on_fixture PROPERTIES PASS_REGULAR_EXPRESSION "\"mean_one_link\": 0\\.[89]")
+add_test(NAME mocap_cli.prior_score_without_a_prior_fails COMMAND mocap prior-score --bvh ${MOCAP_FIXTURES_DIR}/cmu_131_01_excerpt.bvh)
+set_tests_properties(mocap_cli.prior_score_without_a_prior_fails PROPERTIES PASS_REGULAR_EXPRESSION "nothing to score")
 add_test(NAME mocap_cli.eval_with_bad_prior_fails COMMAND mocap eval --bvh ${MOCAP_FIXTURES_DIR}/cmu_131_01_excerpt.bvh --prior ${MOCAP_FIXTURES_DIR}/SOURCE.md)
 set_tests_properties(mocap_cli.eval_with_bad_prior_fails PROPERTIES WILL_FAIL TRUE)
 
