@@ -317,7 +317,7 @@ TEST(MapSkeleton, PlacesTheTopOfTheHeadWhereTheClipGivesNone) {
   const std::array<std::string, kJointCount> daz{
       "head", "neck",   "lShldr", "rShldr", "lForeArm", "rForeArm", "lHand", "rHand",
       "hip",  "lThigh", "rThigh", "lShin",  "rShin",    "lFoot",    "rFoot"};
-  std::array<std::string, kJointCount> bandai{
+  const std::array<std::string, kJointCount> bandai{
       "Head:end",   "Neck",       "UpperArm_L", "UpperArm_R", "LowerArm_L",
       "LowerArm_R", "Hand_L",     "Hand_R",     "Hips",       "UpperLeg_L",
       "UpperLeg_R", "LowerLeg_L", "LowerLeg_R", "Foot_L",     "Foot_R"};
@@ -339,7 +339,6 @@ TEST(MapSkeleton, PlacesTheTopOfTheHeadWhereTheClipGivesNone) {
     ASSERT_TRUE(named.ok()) << named.error();
     EXPECT_TRUE(named->head_top_offset.isZero());
   }
-  bandai[0] = "Head:end";
   const auto given = map_skeleton(make_clip(humanoid(bandai, "Head")), BodyKind::full);
   ASSERT_TRUE(given.ok()) << given.error();
   EXPECT_TRUE(given->head_top_offset.isZero());

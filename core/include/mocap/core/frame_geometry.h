@@ -49,7 +49,8 @@ struct GeometryOptions {
   // accuracy init none / truth: R = 1 0.798 / 0.826, 0.75 0.803 / 0.837, 0.6 0.807 / 0.837,
   // 0.5 0.811 / 0.838, while its nodes grow 4,806 -> 9,222 -> 11,334 -> 12,858 and its decode
   // 380 -> 630 -> 750 -> 830-1,120 us a frame (mocap bench, two runs). 0.6 is the lowest share
-  // that keeps the full body's decode inside three quarters of its 1 ms (1,000 frames/s).
+  // whose decode stayed clearly inside the full body's 1 ms (1,000 frames/s): 750 us here,
+  // 805-845 us in the later runs of docs/PERFORMANCE.md; 0.5 reached 1,120 us once.
   // Without a prior it did not help (docs/ACCURACY.md, "Failed").
   float resolution_share_upper = 0.5f;
   float resolution_share_full = 0.6f;

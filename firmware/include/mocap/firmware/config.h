@@ -63,8 +63,8 @@ struct BoxConfig {
   // Data files; "" = the installed share/mocapbox/... or, if absent, the source tree's data/.
   std::string skin_model;  // the tracker's skin colour model (default.skin)
   std::string prior;       // the learned pose prior (cmu_pose_prior.bin), weight prior_weight
-  double prior_weight =
-      64;  // chosen with the decoder's re-acquisition on training clips (docs/PRIOR.md)
+  // Chosen with the decoder's re-acquisition on training clips (docs/PRIOR.md).
+  double prior_weight = 64;
   bool anatomical_prior = true;
   CameraConfig camera;
   GpioConfig gpio;
