@@ -46,10 +46,10 @@ TEST(FrameGeometry, NoiseRaisesThePlaneThreshold) {
   EXPECT_EQ(make_geometry(px, lengths_of(pose), noisy).two_state_mask, 0);
 }
 
-TEST(FrameGeometry, TheUpperBodysPlaneIsHalfWhatTheNoiseAloneWouldMakeIt) {
+TEST(FrameGeometry, ThePlaneIsHalfWhatTheNoiseAloneWouldMakeIt) {
   // A forearm 11.5 px out of the plane (57 px long) at 4 px noise: sqrt(2 L sigma) = 21.4 px, so
-  // it is two-state at the upper body's default share (0.5: 10.7 px), one-state at the full
-  // body's (0.6: 12.8 px) and at share 1.
+  // it is two-state at both bodies' default share (0.5: 10.7 px), one-state at share 0.6
+  // (12.8 px) and at share 1.
   Joints3 pose = test::standing_pose();
   pose[index(Joint::left_wrist)] =
       pose[index(Joint::left_elbow)] + Eigen::Vector3f(0, -56.0f, 11.5f);
@@ -57,14 +57,16 @@ TEST(FrameGeometry, TheUpperBodysPlaneIsHalfWhatTheNoiseAloneWouldMakeIt) {
   const auto two_state = [&](const GeometryOptions& o) {
     return (make_geometry(px, lengths_of(pose), o).two_state_mask >> link::left_forearm & 1U) != 0;
   };
-  GeometryOptions o;
-  o.noise_px = 4;
-  EXPECT_TRUE(two_state(o));
-  o.body = BodyKind::full;
-  EXPECT_FALSE(two_state(o));
-  o.body = BodyKind::upper;
-  o.resolution_share_upper = 1.0f;
-  EXPECT_FALSE(two_state(o));
+  for (const BodyKind body : {BodyKind::upper, BodyKind::full}) {
+    GeometryOptions o;
+    o.body = body;
+    o.noise_px = 4;
+    EXPECT_TRUE(two_state(o));
+    o.set_resolution_share(0.6f);
+    EXPECT_FALSE(two_state(o));
+    o.set_resolution_share(1.0f);
+    EXPECT_FALSE(two_state(o));
+  }
 }
 
 TEST(FrameGeometry, MaskOfThePoseRebuildsThePose) {

@@ -41,18 +41,18 @@ inline constexpr std::array<float, 8> kConfidenceMarginKnots{0, 0.5f, 1, 2, 4, 8
 // Measured: 99% of decided signs sit beyond the last knot (no path with the other sign within
 // the trace's margin, as the prior's nats at weight 64 add up fast); the few at smaller margins
 // are near chance. The smoother's signs in the plane grow from chance to 0.78 with |dz| / sigma.
-inline constexpr std::array<float, 8> kConfidenceByMargin{0.500f, 0.500f, 0.503f, 0.503f,
-                                                          0.503f, 0.520f, 0.520f, 0.812f};
-inline constexpr std::array<float, 8> kConfidenceInPlane{0.500f, 0.556f, 0.603f, 0.691f,
-                                                         0.777f, 0.777f, 0.777f, 0.777f};
+inline constexpr std::array<float, 8> kConfidenceByMargin{0.500f, 0.500f, 0.500f, 0.500f,
+                                                          0.500f, 0.518f, 0.518f, 0.811f};
+inline constexpr std::array<float, 8> kConfidenceInPlane{0.500f, 0.559f, 0.602f, 0.693f,
+                                                         0.774f, 0.774f, 0.774f, 0.774f};
 // Per body (upper, full) and link, for decided signs beyond the last knot. Links differ more than
 // margins do: the head's and the right clavicle's signs are right far less often than the
 // forearms' or the shanks'. (The upper row's leg entries are never read.)
 inline constexpr std::array<std::array<float, kMaxLinks>, 2> kConfidenceByLink{{
-    {0.650f, 0.797f, 0.823f, 0.809f, 0.739f, 0.775f, 0.843f, 0.663f, 0.820f, 0.839f, 0.903f, 0.890f,
-     0.935f, 0.915f},
-    {0.602f, 0.826f, 0.832f, 0.804f, 0.763f, 0.782f, 0.854f, 0.717f, 0.820f, 0.839f, 0.903f, 0.890f,
-     0.935f, 0.915f},
+    {0.650f, 0.797f, 0.823f, 0.809f, 0.739f, 0.775f, 0.843f, 0.663f, 0.816f, 0.841f, 0.902f, 0.892f,
+     0.933f, 0.914f},
+    {0.604f, 0.824f, 0.830f, 0.806f, 0.757f, 0.781f, 0.852f, 0.718f, 0.816f, 0.841f, 0.902f, 0.892f,
+     0.933f, 0.914f},
 }};
 
 struct DecoderConfig {

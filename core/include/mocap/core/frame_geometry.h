@@ -47,13 +47,14 @@ struct GeometryOptions {
   // defaults then): R = 1, 0.75, 0.5, 0.25, 0 gave +0.011 to +0.015 at 0.5 and no more below it
   // (33 -> 57 us a frame). Full body (--reacquire 1024 --weights 64, the defaults now), flip
   // accuracy init none / truth: R = 1 0.798 / 0.826, 0.75 0.803 / 0.837, 0.6 0.807 / 0.837,
-  // 0.5 0.811 / 0.838, while its nodes grow 4,806 -> 9,222 -> 11,334 -> 12,858 and its decode
-  // 380 -> 630 -> 750 -> 830-1,120 us a frame (mocap bench, two runs). 0.6 is the lowest share
-  // whose decode stayed clearly inside the full body's 1 ms (1,000 frames/s): 750 us here,
-  // 805-845 us in the later runs of docs/PERFORMANCE.md; 0.5 reached 1,120 us once.
+  // 0.5 0.811 / 0.838, 0.4 0.811 / 0.836, 0.3 0.811 / 0.835, while its nodes grow 4,806 ->
+  // 9,222 -> 11,334 -> 12,858 (R = 1 to 0.5) and its decode 380 -> 630 -> 750 -> 830 us a frame
+  // (mocap bench). So 0.5, as for the upper body: the best on training, and inside the full
+  // body's 1 ms (1,000 frames/s) on a quiet core, 10% dearer than 0.6 side by side
+  // (docs/PERFORMANCE.md has the runs, and the loaded ones above 1 ms).
   // Without a prior it did not help (docs/ACCURACY.md, "Failed").
   float resolution_share_upper = 0.5f;
-  float resolution_share_full = 0.6f;
+  float resolution_share_full = 0.5f;
   float resolution_share() const {
     return body == BodyKind::upper ? resolution_share_upper : resolution_share_full;
   }
