@@ -91,9 +91,7 @@ Command add_bench_command(CLI::App& app) {
       ->check(CLI::Range(0, 8));
   bench
       ->add_option_function<float>(
-          "--resolution", [a](float share) { a->bo.resolution_share = share; },
-          "links with depth below this share of sqrt(2 L noise) count as in the plane "
-          "(both bodies; default 0.5)")
+          "--resolution", [a](float share) { a->bo.resolution_share = share; }, resolution_help())
       ->check(CLI::Range(0.0, 4.0));
   bench->add_flag("--json", a->json, "print JSON");
   return {bench, [a] { return run_bench_command(*a); }};

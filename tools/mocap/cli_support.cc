@@ -7,6 +7,8 @@
 #include <iostream>
 #include <sstream>
 
+#include "mocap/core/frame_geometry.h"
+
 namespace mocap::cli {
 
 bool read_file(const std::string& path, std::string& text, std::string& error) {
@@ -19,6 +21,16 @@ bool read_file(const std::string& path, std::string& text, std::string& error) {
   s << in.rdbuf();
   text = s.str();
   return true;
+}
+
+std::string resolution_help() {
+  const GeometryOptions defaults;
+  std::ostringstream s;
+  s << "links with depth below this share of sqrt(2 L noise) count as in the plane (both bodies; "
+       "default "
+    << defaults.resolution_share_upper << " upper body, " << defaults.resolution_share_full
+    << " full)";
+  return s.str();
 }
 
 std::string default_clip() {

@@ -16,6 +16,9 @@ bool read_map(const std::string& path, std::vector<std::pair<std::string, std::s
 // The bundled clip: installed beside the tool (<prefix>/share/mocapbox/clips), else the source
 // tree's fixture.
 std::string default_clip();
+// The help of --resolution (eval and bench), with the decoder's defaults read from
+// GeometryOptions so that it cannot go stale.
+std::string resolution_help();
 // Prints "mocap: <message>" to stderr; returns the exit status 1.
 int fail(const std::string& message);
 // The whole JSON, or a short human summary of it.

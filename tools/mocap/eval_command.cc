@@ -74,8 +74,7 @@ Command add_eval_command(CLI::App& app) {
       ->check(CLI::Range(0.0, std::numeric_limits<double>::infinity()));
   eval->add_option_function<float>(
           "--resolution", [a](float share) { a->eo.decoder.geometry.set_resolution_share(share); },
-          "links with depth below this share of sqrt(2 L noise) count as in the plane "
-          "(default 0.5)")
+          resolution_help())
       ->check(CLI::Range(0.0, 4.0));
   eval->add_option("--plane", eo.decoder.geometry.plane_fraction,
                    "depth offsets below this share of the link length count as in the plane")
