@@ -3,3 +3,8 @@ file(GLOB_RECURSE MOCAP_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DI
 add_library(mocap_core STATIC ${MOCAP_CORE_SOURCES})
 target_include_directories(mocap_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mocap_core PUBLIC Eigen3::Eigen PRIVATE mocap_warnings)
+
+# Unity builds (CMakePresets.json: the sanitizer, fuzz and cross presets) leave the decoder in a
+# translation unit of its own: FlipDecoder::Impl holds types of that file's anonymous namespace,
+# and the hot loops compile as they do in host-release.
+set_source_files_properties(src/flip_decoder.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "joint_at.h"
 #include "mocap/core/anthropometry.h"
 #include "mocap/core/body_frame.h"
 #include "mocap/core/constraints.h"
@@ -12,8 +13,6 @@ namespace mocap {
 namespace {
 
 using Vec3 = Eigen::Vector3f;
-
-const Vec3& at(const Joints3& p, Joint j) { return p[index(j)]; }
 
 // Half a squared excess in units of `scale`: a Gaussian tail beyond the normal range, so one
 // `scale` past it costs 0.5 nats, two cost 2, three 4.5.
@@ -63,11 +62,6 @@ constexpr float kCollisionScale = (kCollisionFree - kCapsuleTolerance) / 2;
 // orthography the sign of the facing's z component is fixed by the 2D alone, so this term only
 // acts through the trunk's depth offsets (how oblique the trunk is); docs/PRIOR.md.
 constexpr float kFacingMinCos = -0.17f, kFacingScale = 0.3f;
-
-struct Capsule {
-  Vec3 a, b;
-  float ra, rb;
-};
 
 // Overlap cost of two capsules (radii taken at the closest points of their axes).
 float overlap(const Capsule& p, const Capsule& q) {

@@ -16,6 +16,7 @@
 
 #include <Eigen/Geometry>
 
+#include "joint_at.h"
 #include "mocap/core/anthropometry.h"
 
 namespace mocap {
@@ -131,8 +132,6 @@ constexpr BehindLimit kHipBehind{cos2d(90), cos2d(40), cos2d(75), cos2d(45)};
 constexpr float kThighCollisionStart = 0.4f;
 
 // --- Geometry helpers ----------------------------------------------------------------------------
-
-const Vec3& at(const Joints3& pose, Joint j) { return pose[index(j)]; }
 
 // A vector shorter than 1e-4 H (1e-6 px with no scale) has no direction.
 float tiny_sq(const ConstraintContext& ctx) {
@@ -343,14 +342,6 @@ bool hip_extension(const Joints3& p, const ConstraintContext& ctx) {
 }
 
 // --- Collisions ----------------------------------------------------------------------------------
-
-// A capsule whose radius tapers linearly from ra at a to rb at b.
-struct Capsule {
-  Vec3 a;
-  Vec3 b;
-  float ra;
-  float rb;
-};
 
 // Whether two capsules, shrunk to kCapsuleTolerance, are apart. For tapered capsules the radii
 // are taken at the closest points of the axes: exact for uniform capsules, and close for gentle

@@ -9,6 +9,7 @@
 #include <numbers>
 #include <string>
 
+#include "joint_at.h"
 #include "mocap/core/body_frame.h"
 
 namespace mocap {
@@ -18,8 +19,6 @@ using Vec3 = Eigen::Vector3f;
 
 static_assert(std::endian::native == std::endian::little,
               "the prior file is little-endian and read by memcpy");
-
-const Vec3& at(const Joints3& p, Joint j) { return p[index(j)]; }
 
 bool nonzero(const Vec3& v) { return v.squaredNorm() > 1e-12f; }
 

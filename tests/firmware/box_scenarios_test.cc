@@ -14,10 +14,6 @@ namespace {
 using namespace testing;
 using nlohmann::json;
 
-std::string config_arg(const std::filesystem::path& dir, json extra = {}) {
-  return "--config " + config_file(dir, std::move(extra)).string();
-}
-
 TEST(BoxScenario, TwoTakesAndThreeMarksGiveTwoCompleteTakesWithTheMarkedFrames) {
   const auto dir = scratch_dir();
   json events = json::array();

@@ -120,4 +120,9 @@ inline std::filesystem::path config_file(const std::filesystem::path& dir,
   return path;
 }
 
+// `--config FILE` for mocapbox, with config_file()'s config.
+inline std::string config_arg(const std::filesystem::path& dir, nlohmann::json extra = {}) {
+  return "--config " + config_file(dir, std::move(extra)).string();
+}
+
 }  // namespace mocap::firmware::testing

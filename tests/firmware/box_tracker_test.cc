@@ -13,10 +13,6 @@ namespace {
 using namespace testing;
 using nlohmann::json;
 
-std::string config_arg(const std::filesystem::path& dir, json extra = {}) {
-  return "--config " + config_file(dir, std::move(extra)).string();
-}
-
 // Per row of a joints CSV: the largest joint confidence (columns ending in _c).
 std::vector<double> max_confidence_per_row(const std::filesystem::path& csv) {
   std::ifstream in(csv);

@@ -51,7 +51,7 @@ TEST(FuzzRegressions, ScenarioFaultWithAListForItsKindIsRefusedByName) {
 // restarts it, and it meets the same file). Such a file is not one the box wrote: it is reported
 // and left alone, like a take.json that is not JSON.
 TEST(FuzzRegressions, TakeJsonWhoseCompleteIsNotABooleanIsReportedAndLeftAlone) {
-  const auto out = std::filesystem::path(testing::TempDir()) / "fuzz-regression-takes";
+  const auto out = std::filesystem::path(::testing::TempDir()) / "fuzz-regression-takes";
   std::filesystem::remove_all(out);
   const auto take = out / "take-20240101-000000";
   std::filesystem::create_directories(take);

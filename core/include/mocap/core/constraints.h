@@ -58,4 +58,12 @@ struct SegmentClosest {
 SegmentClosest closest_between_segments(const Eigen::Vector3f& p0, const Eigen::Vector3f& p1,
                                         const Eigen::Vector3f& q0, const Eigen::Vector3f& q1);
 
+// A capsule whose radius tapers linearly from ra at a to rb at b (a body part, for collisions).
+struct Capsule {
+  Eigen::Vector3f a;
+  Eigen::Vector3f b;
+  float ra;
+  float rb;
+};
+
 }  // namespace mocap
