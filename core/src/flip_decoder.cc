@@ -887,6 +887,11 @@ void FlipDecoder::set_initial_pose(const Joints3& pose) {
   }
 }
 
+void FlipDecoder::set_known_lengths(const LinkLengths& lengths) {
+  MOCAP_CHECK(impl_->pushed == 0, "set_known_lengths() after push()");
+  impl_->lengths.set_known(lengths);
+}
+
 void FlipDecoder::add_unary_cost(const UnaryCost* cost) {
   MOCAP_CHECK(impl_->pushed == 0, "add_unary_cost() after push()");
   MOCAP_CHECK(impl_->unary_count < kMaxUnary, "too many unary costs");

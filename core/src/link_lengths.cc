@@ -78,11 +78,27 @@ void LinkLengthEstimator::update() {
   }
 }
 
-void LinkLengthEstimator::set_known(const Joints3& pose) {
+LinkLengths lengths_of(const Joints3& pose, BodyKind body) {
+  LinkLengths lengths{};
+  for (int l = 0; l < link_count(body); ++l)
+    lengths.px[l] = (pose[index(kLinks[l].child)] - pose[index(kLinks[l].parent)]).norm();
+  return lengths;
+}
+
+void average_left_right(LinkLengths& lengths, BodyKind body) {
+  const int links = link_count(body);
+  for (const auto& pair : kPairs) {
+    if (pair[1] >= links) continue;
+    const float mean = 0.5f * (lengths.px[pair[0]] + lengths.px[pair[1]]);
+    lengths.px[pair[0]] = lengths.px[pair[1]] = mean;
+  }
+}
+
+void LinkLengthEstimator::set_known(const Joints3& pose) { set_known(lengths_of(pose, body_)); }
+
+void LinkLengthEstimator::set_known(const LinkLengths& lengths) {
   known_ = true;
-  const int links = link_count(body_);
-  for (int l = 0; l < links; ++l)
-    lengths_.px[l] = (pose[index(kLinks[l].child)] - pose[index(kLinks[l].parent)]).norm();
+  lengths_ = lengths;
 }
 
 }  // namespace mocap

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "mocap/core/anthropometry.h"
+#include "mocap/core/link_lengths.h"
 #include "mocap/core/scene.h"
 
 namespace mocap::firmware {
@@ -123,19 +124,7 @@ Calibration calibrate(std::span<const Joints2> window, BodyKind body, double dan
     return not_calibrated(held, n, first);
   measure_lengths();  // over the held frames only
   // Left and right are the same length in the model (anthropometry, and the decoder assumes so).
-  auto pair = [&](int a, int b) {
-    const float m = 0.5f * (c.lengths.px[static_cast<std::size_t>(a)] +
-                            c.lengths.px[static_cast<std::size_t>(b)]);
-    c.lengths.px[static_cast<std::size_t>(a)] = c.lengths.px[static_cast<std::size_t>(b)] = m;
-  };
-  pair(link::left_clavicle, link::right_clavicle);
-  pair(link::left_upper_arm, link::right_upper_arm);
-  pair(link::left_forearm, link::right_forearm);
-  if (body == BodyKind::full) {
-    pair(link::left_pelvis, link::right_pelvis);
-    pair(link::left_thigh, link::right_thigh);
-    pair(link::left_shank, link::right_shank);
-  }
+  average_left_right(c.lengths, body);
 
   // The pose with the calibrated lengths: directions from the first held frame's 2D links, every
   // depth 0 (in the image plane), which is what the decoder starts the take from.

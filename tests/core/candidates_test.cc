@@ -1,25 +1,24 @@
 // Candidate generation: pruning never expands infeasible sub-trees and loses no feasible pose.
 #include "mocap/core/candidates.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <tuple>
 #include <vector>
 
+#include <gtest/gtest.h>
+
+#include "mocap/core/link_lengths.h"
 #include "synthetic_motion.h"
 
 namespace mocap {
 namespace {
-
-using test::lengths_of;
 
 FrameGeometry geometry(const Joints3& pose, BodyKind body) {
   GeometryOptions o;
   o.body = body;
   o.noise_px = 0;
   o.plane_fraction = 0.05f;
-  return make_geometry(test::project(pose), lengths_of(pose), o);
+  return make_geometry(test::project(pose), lengths_of(pose, BodyKind::full), o);
 }
 
 // A pose with many links well out of the plane, so that constraints have work to do: both arms

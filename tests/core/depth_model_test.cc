@@ -2,13 +2,14 @@
 // with no clamp, by the smoother alone and inside the decoder.
 #include "mocap/core/depth_model.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <random>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "mocap/core/flip_decoder.h"
+#include "mocap/core/link_lengths.h"
 #include "synthetic_motion.h"
 
 namespace mocap {
@@ -46,7 +47,7 @@ struct SwingRun {
 // One noise draw of the swing through the smoother, scored against the truth and the clamp.
 SwingRun smooth_swing(const std::vector<Joints3>& truth, unsigned seed) {
   const auto px = noisy(truth, 1.0f, seed);
-  const LinkLengths lengths = test::lengths_of(truth.front());
+  const LinkLengths lengths = lengths_of(truth.front(), BodyKind::full);
   constexpr int kLinks1 = 1, kWindow = 11;
   const int l = link::left_forearm;
   DepthSmoother smoother(kLinks1, kWindow, DepthModelParams{1.0f, 1.0f / 30, 45.0f, 3});

@@ -1,13 +1,14 @@
 // FlipDecoder on motions whose answer is known, online against batch, fast against exhaustive.
 #include "mocap/core/flip_decoder.h"
 
-#include <gtest/gtest.h>
-
 #include <cstdlib>
 #include <limits>
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
+#include "mocap/core/link_lengths.h"
 #include "synthetic_motion.h"
 
 namespace mocap {
@@ -113,6 +114,22 @@ TEST(FlipDecoder, StrongEvidenceReacquiresAWrongSignFarFromThePlane) {
   // 3 nats a frame against 8 for the change: within the lag the evidence pays for it, so only
   // the (known, wrong) first frame keeps the wrong sign.
   EXPECT_EQ(wrong_signs_after_a_wrong_start(8.0f, 3.0f), 1);
+}
+
+TEST(FlipDecoder, KnownLengthsLeaveTheFirstSignsFree) {
+  // The box's calibrated start: lengths known, no sign. The evidence decides the forearm's sign
+  // from the first frame on, and the lengths stay as given.
+  const auto truth = test::forearm_swing(30, 40, 0.5f);
+  const LinkLengths lengths = lengths_of(truth.front(), BodyKind::upper);
+  const ForearmTowardCamera evidence(3.0f);
+  FlipDecoder decoder(noiseless(CostKind::velocity, 5));
+  decoder.add_unary_cost(&evidence);
+  decoder.set_known_lengths(lengths);
+  const auto out = decode_all(decoder, truth);
+  ASSERT_EQ(out.size(), truth.size());
+  EXPECT_EQ(wrong_forearm_signs(out, truth), 0);
+  for (int l = 0; l < link_count(BodyKind::upper); ++l)
+    EXPECT_FLOAT_EQ(decoder.lengths().px[l], lengths.px[l]) << link_name(l);
 }
 
 TEST(FlipDecoder, WeakEvidenceDoesNotReacquire) {

@@ -3,33 +3,32 @@
 
 #include <gtest/gtest.h>
 
+#include "mocap/core/link_lengths.h"
 #include "synthetic_motion.h"
 
 namespace mocap {
 namespace {
-
-using test::lengths_of;
 
 TEST(FrameGeometry, DepthOffsetIsWhatTheLengthLeavesOverTheProjection) {
   const Joints3 pose = test::standing_pose();
   GeometryOptions o;
   o.body = BodyKind::full;
   o.noise_px = 0;
-  const FrameGeometry g = make_geometry(test::project(pose), lengths_of(pose), o);
+  const FrameGeometry g = make_geometry(test::project(pose), lengths_of(pose, BodyKind::full), o);
   for (int l = 0; l < kMaxLinks; ++l) {
     const float true_dz = std::abs(pose[index(kLinks[l].child)].z() - pose[index(kLinks[l].parent)].z());
     if (g.two_state_mask >> l & 1U) {
       EXPECT_NEAR(g.dz[l], true_dz, 1e-2f) << link_name(l);
     } else {
       EXPECT_EQ(g.dz[l], 0.0f);
-      EXPECT_LT(true_dz, 0.1f * lengths_of(pose).px[l] + 1e-3f) << link_name(l);
+      EXPECT_LT(true_dz, 0.1f * lengths_of(pose, BodyKind::full).px[l] + 1e-3f) << link_name(l);
     }
   }
 }
 
 TEST(FrameGeometry, ProjectionLongerThanTheLinkLiesInThePlane) {
   const Joints3 pose = test::standing_pose();
-  LinkLengths short_links = lengths_of(pose);
+  LinkLengths short_links = lengths_of(pose, BodyKind::full);
   for (float& l : short_links.px) l *= 0.5f;
   const FrameGeometry g = make_geometry(test::project(pose), short_links, GeometryOptions{});
   EXPECT_EQ(g.two_state_mask, 0);
@@ -42,8 +41,8 @@ TEST(FrameGeometry, NoiseRaisesThePlaneThreshold) {
   quiet.noise_px = 0;
   noisy.noise_px = 20;  // sqrt(2 L 20) exceeds every depth offset of this pose
   const Joints2 px = test::project(pose);
-  EXPECT_NE(make_geometry(px, lengths_of(pose), quiet).two_state_mask, 0);
-  EXPECT_EQ(make_geometry(px, lengths_of(pose), noisy).two_state_mask, 0);
+  EXPECT_NE(make_geometry(px, lengths_of(pose, BodyKind::full), quiet).two_state_mask, 0);
+  EXPECT_EQ(make_geometry(px, lengths_of(pose, BodyKind::full), noisy).two_state_mask, 0);
 }
 
 TEST(FrameGeometry, ThePlaneIsHalfWhatTheNoiseAloneWouldMakeIt) {
@@ -54,8 +53,9 @@ TEST(FrameGeometry, ThePlaneIsHalfWhatTheNoiseAloneWouldMakeIt) {
   pose[index(Joint::left_wrist)] =
       pose[index(Joint::left_elbow)] + Eigen::Vector3f(0, -56.0f, 11.5f);
   const Joints2 px = test::project(pose);
+  const LinkLengths lengths = lengths_of(pose, BodyKind::full);
   const auto two_state = [&](const GeometryOptions& o) {
-    return (make_geometry(px, lengths_of(pose), o).two_state_mask >> link::left_forearm & 1U) != 0;
+    return (make_geometry(px, lengths, o).two_state_mask >> link::left_forearm & 1U) != 0;
   };
   for (const BodyKind body : {BodyKind::upper, BodyKind::full}) {
     GeometryOptions o;
@@ -75,7 +75,7 @@ TEST(FrameGeometry, MaskOfThePoseRebuildsThePose) {
   o.body = BodyKind::full;
   o.noise_px = 0;
   o.plane_fraction = 0;
-  const FrameGeometry g = make_geometry(test::project(pose), lengths_of(pose), o);
+  const FrameGeometry g = make_geometry(test::project(pose), lengths_of(pose, BodyKind::full), o);
   const Joints3 rebuilt = pose_from_mask(g, mask_from_pose(pose, BodyKind::full), BodyKind::full);
   for (int j = 0; j < kJointCount; ++j)
     EXPECT_LT((rebuilt[j] - pose[j]).norm(), 0.05f) << joint_name(static_cast<Joint>(j));
@@ -86,7 +86,7 @@ TEST(FrameGeometry, FlippingOneBitMirrorsOnlyThatLinksSubtree) {
   GeometryOptions o;
   o.body = BodyKind::full;
   o.noise_px = 0;
-  const FrameGeometry g = make_geometry(test::project(pose), lengths_of(pose), o);
+  const FrameGeometry g = make_geometry(test::project(pose), lengths_of(pose, BodyKind::full), o);
   const FlipMask m = mask_from_pose(pose, BodyKind::full);
   const Joints3 a = pose_from_mask(g, m, BodyKind::full);
   const Joints3 b = pose_from_mask(g, static_cast<FlipMask>(m ^ (1U << link::left_upper_arm)), BodyKind::full);

@@ -46,6 +46,29 @@ TEST(LinkLengthEstimator, KnownPoseFixesTheLengths) {
   for (int l = 0; l < kMaxLinks; ++l) EXPECT_FLOAT_EQ(e.lengths().px[l], true_length(pose, l));
 }
 
+TEST(LinkLengthEstimator, KnownLengthsAreTakenAsGiven) {
+  LinkLengths given = lengths_of(test::standing_pose(), BodyKind::full);
+  given.px[link::left_forearm] = 71.0f;
+  LinkLengthEstimator e(BodyKind::full);
+  e.set_known(given);
+  Joints2 longer = test::project(test::standing_pose());
+  longer[index(Joint::left_wrist)] += Eigen::Vector2f(0, 90);
+  e.observe(longer);
+  EXPECT_TRUE(e.known());
+  for (int l = 0; l < kMaxLinks; ++l) EXPECT_FLOAT_EQ(e.lengths().px[l], given.px[l]);
+}
+
+TEST(LinkLengths, LeftAndRightAveragedGiveEachPairTheirMean) {
+  LinkLengths lengths = lengths_of(test::standing_pose(), BodyKind::full);
+  lengths.px[link::left_thigh] = 100.0f;
+  lengths.px[link::right_thigh] = 110.0f;
+  const float head = lengths.px[link::head];
+  average_left_right(lengths, BodyKind::full);
+  EXPECT_FLOAT_EQ(lengths.px[link::left_thigh], 105.0f);
+  EXPECT_FLOAT_EQ(lengths.px[link::right_thigh], 105.0f);
+  EXPECT_FLOAT_EQ(lengths.px[link::head], head);  // not a pair
+}
+
 TEST(LinkLengthEstimator, AnthropometryBoundsAnImplausibleLink) {
   // A forearm tracked at three times its usual share of the body is held to the bound.
   LinkLengthEstimator e(BodyKind::upper);

@@ -2,12 +2,13 @@
 // when they are beside the checkout).
 #include "mocap/eval/eval_run.h"
 
-#include <gtest/gtest.h>
-
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include <gtest/gtest.h>
 
 #include "mocap/core/anatomical_prior.h"
 #include "mocap/core/pose_prior.h"
@@ -68,6 +69,36 @@ TEST(EvalRun, KeepFirstNeedsAKnownFirstPose) {
   auto r = run_eval(excerpt(), o);
   ASSERT_TRUE(r.ok()) << r.error();
   EXPECT_FALSE((*r)["baselines"].contains("keep_first"));
+}
+
+TEST(EvalRun, LengthsInitGivesTheCalibrationsLengthsAndNoSign) {
+  // The box's calibrated start: lengths as the calibration pose measures them (median of 30
+  // noisy 2D lengths, left and right equal), no first signs, so no keep_first baseline.
+  EvalOptions o;
+  o.init = InitMode::lengths;
+  o.scene.body = BodyKind::full;
+  auto r = run_eval(excerpt(), o);
+  ASSERT_TRUE(r.ok()) << r.error();
+  EXPECT_EQ((*r)["init"], "lengths");
+  EXPECT_FALSE((*r)["baselines"].contains("keep_first"));
+  const auto& lengths = (*r)["link_lengths_px"];
+  for (const auto& link : lengths.items()) {
+    const double estimated = link.value()["estimated"], truth = link.value()["true"];
+    EXPECT_NEAR(estimated, truth, 0.03 * truth + 0.5) << link.key();  // 1 px noise, pairs' mean
+  }
+  EXPECT_EQ(lengths.at(link_name(link::left_forearm))["estimated"],
+            lengths.at(link_name(link::right_forearm))["estimated"]);
+
+  // --length-error moves them by about its share.
+  o.length_error = 0.1;
+  auto off = run_eval(excerpt(), o);
+  ASSERT_TRUE(off.ok()) << off.error();
+  double worst = 0;
+  for (const auto& link : (*off)["link_lengths_px"].items()) {
+    const double estimated = link.value()["estimated"], truth = link.value()["true"];
+    worst = std::max(worst, std::abs(estimated / truth - 1));
+  }
+  EXPECT_GT(worst, 0.05);
 }
 
 TEST(EvalRun, ExhaustiveDecoderFindsTheFastPath) {

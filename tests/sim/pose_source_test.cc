@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "mocap/core/bvh.h"
+#include "mocap/core/link_lengths.h"
 #include "mocap/core/scene.h"
 #include "mocap/core/skeleton_map.h"
 #include "mocap/sim/simulated_camera.h"
@@ -35,7 +36,8 @@ std::vector<Joints3> fixture_truth() {
 TEST(PoseSource, TposeKeepsTheLinkLengthsWithArmsLevelAndOutToTheSides) {
   const Joints3 reference = fixture_truth().front();
   const Joints3 t = make_tpose(reference);
-  const LinkLengths want = lengths_of(reference), got = lengths_of(t);
+  const LinkLengths want = lengths_of(reference, BodyKind::full),
+                    got = lengths_of(t, BodyKind::full);
   for (int l = 0; l < kMaxLinks; ++l) EXPECT_NEAR(got.px[l], want.px[l], 1e-3) << link_name(l);
   for (Joint j : {Joint::left_elbow, Joint::left_wrist, Joint::right_elbow, Joint::right_wrist})
     EXPECT_FLOAT_EQ(t[index(j)].y(), t[index(Joint::neck)].y());

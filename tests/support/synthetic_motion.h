@@ -56,12 +56,4 @@ inline Joints2 project(const Joints3& pose) {
   return px;
 }
 
-// Each link's 3D length in a pose.
-inline LinkLengths lengths_of(const Joints3& pose) {
-  LinkLengths l;
-  for (int i = 0; i < kMaxLinks; ++i)
-    l.px[i] = (pose[index(kLinks[i].child)] - pose[index(kLinks[i].parent)]).norm();
-  return l;
-}
-
 }  // namespace mocap::test

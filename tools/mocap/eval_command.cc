@@ -25,7 +25,9 @@ int run_eval_command(EvalArgs& a) {
   if (!a.map_path.empty() && !read_map(a.map_path, a.eo.map, error)) return fail(error);
   a.eo.clip_name = a.bvh.substr(a.bvh.find_last_of('/') + 1);
   a.eo.scene.body = *body_from_name(a.body);
-  a.eo.init = a.init == "truth" ? eval::InitMode::truth : eval::InitMode::none;
+  a.eo.init = a.init == "truth"     ? eval::InitMode::truth
+              : a.init == "lengths" ? eval::InitMode::lengths
+                                    : eval::InitMode::none;
   a.eo.decoder.cost = *cost_from_name(a.cost);
   a.eo.decoder.decoder = *decoder_from_name(a.decoder);
   a.eo.decoder.noise_px = static_cast<float>(a.eo.scene.noise_px);
@@ -55,8 +57,14 @@ Command add_eval_command(CLI::App& app) {
   eval->add_option("--fps", eo.scene.fps, "frame rate to resample to")
       ->check(CLI::Range(1.0, 1000.0));
   eval->add_option("--lag", eo.decoder.lag, "decoder lag, frames")->check(CLI::Range(0, 100000));
-  eval->add_option("--init", a->init, "truth (first pose known) | none")
-      ->check(CLI::IsMember({"truth", "none"}));
+  eval->add_option("--init", a->init,
+                   "truth (first pose known) | lengths (link lengths known, no sign: the box's "
+                   "calibrated start) | none (nothing known)")
+      ->check(CLI::IsMember({"truth", "lengths", "none"}));
+  eval->add_option("--length-error", eo.length_error,
+                   "with --init lengths: each calibrated length off by a random share of this "
+                   "std. dev. (0.03 = 3 %)")
+      ->check(CLI::Range(0.0, 0.5));
   eval->add_option("--cost", a->cost, "depth_change | velocity | angular | hmm")
       ->check(CLI::IsMember({"depth_change", "velocity", "angular", "hmm"}));
   eval->add_option("--decoder", a->decoder, "fast | exhaustive")

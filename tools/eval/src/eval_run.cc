@@ -1,14 +1,17 @@
 // `mocap eval`: the decoder and its baselines on a clip, measured against the clip's truth.
 #include "mocap/eval/eval_run.h"
 
-#include <bit>
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <chrono>
 #include <cmath>
+#include <random>
 
 #include "mocap/core/bvh.h"
 #include "mocap/core/candidates.h"
 #include "mocap/core/depth_model.h"
+#include "mocap/core/link_lengths.h"
 #include "mocap/core/skeleton_map.h"
 #include "mocap/eval/metrics.h"
 #include "mocap/eval/truth_report.h"
@@ -18,15 +21,16 @@ namespace {
 
 // Estimates for every frame of a scene from a decoder run with the given config.
 // `evidence`: per frame, or empty for none.
-std::vector<PoseEstimate> decode(const Scene& scene, const DecoderConfig& config, bool init,
+std::vector<PoseEstimate> decode(const Scene& scene, const DecoderConfig& config, InitMode init,
+                                 const LinkLengths& calibrated,
                                  const std::vector<ImageEvidence>& evidence,
-                                 const std::vector<const UnaryCost*>& unary,
-                                 double& us_per_frame, DecoderStats& stats,
-                                 LinkLengths* lengths = nullptr) {
+                                 const std::vector<const UnaryCost*>& unary, double& us_per_frame,
+                                 DecoderStats& stats, LinkLengths* lengths = nullptr) {
   std::vector<PoseEstimate> out(scene.observed.size());
   FlipDecoder decoder(config);
   for (const UnaryCost* u : unary) decoder.add_unary_cost(u);
-  if (init) decoder.set_initial_pose(scene.truth.front());
+  if (init == InitMode::truth) decoder.set_initial_pose(scene.truth.front());
+  if (init == InitMode::lengths) decoder.set_known_lengths(calibrated);
   PoseEstimate estimate;
   std::size_t n = 0;
   const auto start = std::chrono::steady_clock::now();
@@ -40,6 +44,33 @@ std::vector<PoseEstimate> decode(const Scene& scene, const DecoderConfig& config
   stats = decoder.stats();
   if (lengths) *lengths = decoder.lengths();
   return out;
+}
+
+// The link lengths the box's calibration pose measures (firmware/calibration.h): each link lies
+// in the image plane for the pose's 30 frames (1 s) and its length is the median of its 2D
+// lengths, with the run's 2D noise on both ends; left and right are made equal. Then each is off
+// by a random share of std. dev. `error` (EvalOptions::length_error).
+LinkLengths calibrated_lengths(const Joints3& pose, BodyKind body, double noise_px, double error,
+                               std::uint64_t seed) {
+  constexpr int kFrames = 30;
+  std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ULL);  // not the scene's own noise draws
+  std::normal_distribution<float> unit(0.0f, 1.0f);   // scaled: a std. dev. may be 0
+  const auto noise = [&] { return static_cast<float>(noise_px) * unit(rng); };
+  LinkLengths lengths = lengths_of(pose, body);
+  for (int l = 0; l < link_count(body); ++l) {
+    std::array<float, kFrames> seen{};
+    for (float& v : seen) {
+      // One draw per statement: the order of operands' evaluation is unspecified.
+      const float x0 = noise(), y0 = noise(), x1 = noise(), y1 = noise();
+      v = std::hypot(lengths.px[l] + x1 - x0, y1 - y0);
+    }
+    std::nth_element(seen.begin(), seen.begin() + kFrames / 2, seen.end());
+    lengths.px[l] = seen[kFrames / 2];
+  }
+  average_left_right(lengths, body);
+  for (int l = 0; l < link_count(body); ++l)
+    lengths.px[l] *= 1.0f + static_cast<float>(error) * unit(rng);
+  return lengths;
 }
 
 // Metrics of a per-frame choice of masks over the decoder's own geometry.
@@ -203,6 +234,15 @@ nlohmann::json stats_json(const DecoderStats& s) {
 
 }  // namespace
 
+const char* init_name(InitMode init) {
+  switch (init) {
+    case InitMode::truth: return "truth";
+    case InitMode::lengths: return "lengths";
+    case InitMode::none: return "none";
+  }
+  return "none";
+}
+
 Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& options) {
   auto clip = parse_bvh(bvh_text);
   if (!clip) return Error{"BVH: " + clip.error()};
@@ -217,7 +257,7 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
   DecoderConfig config = options.decoder;
   config.body = body;
   config.fps = static_cast<float>(scene->fps);
-  const bool init = options.init == InitMode::truth;
+  const InitMode init = options.init;
 
   std::vector<ImageEvidence> evidence;
   nlohmann::json evidence_report;
@@ -235,11 +275,13 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
                        {"error_rate", options.evidence_sim.error_rate}};
   }
 
+  const LinkLengths calibrated = calibrated_lengths(
+      scene->truth.front(), body, options.scene.noise_px, options.length_error, options.scene.seed);
   double us = 0;
   DecoderStats stats;
   LinkLengths lengths;
   const std::vector<PoseEstimate> online =
-      decode(*scene, config, init, evidence, options.unary_costs, us, stats, &lengths);
+      decode(*scene, config, init, calibrated, evidence, options.unary_costs, us, stats, &lengths);
   MetricsAccumulator metrics(body, scene->mm_per_px);
   for (std::size_t i = 0; i < online.size(); ++i) metrics.add(scene->truth[i], online[i].joints);
 
@@ -252,7 +294,7 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
   j["noise_px"] = options.scene.noise_px;
   j["yaw_deg"] = options.scene.yaw_deg;
   j["fps"] = scene->fps;
-  j["init"] = init ? "truth" : "none";
+  j["init"] = init_name(init);
   j["decode_us_per_frame"] = us;
   j["decoder_stats"] = stats_json(stats);
   j["depth"] = config.continuous_depth ? "continuous" : "clamp";
@@ -282,8 +324,8 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
     whole.batch = true;
     double batch_us = 0;
     DecoderStats batch_stats;
-    const auto batch =
-        decode(*scene, whole, init, evidence, options.unary_costs, batch_us, batch_stats);
+    const auto batch = decode(*scene, whole, init, calibrated, evidence, options.unary_costs,
+                              batch_us, batch_stats);
     // The batch decoder's own output (its depth model too, over a 32-frame window).
     MetricsAccumulator whole_metrics(body, scene->mm_per_px);
     for (std::size_t i = 0; i < batch.size(); ++i) whole_metrics.add(scene->truth[i], batch[i].joints);
@@ -325,7 +367,7 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
     return t[index(kLinks[l].child)].z() > t[index(kLinks[l].parent)].z() ? 1 : -1;
   };
   b["true_signs_continuous"] = score_smoothed(*scene, online, lengths, config, true_sign);
-  if (init) {
+  if (init == InitMode::truth) {
     const FlipMask first = mask_from_pose(scene->truth.front(), body);
     b["keep_first"] = score_masks(*scene, online, body, [&](std::size_t) { return first; });
     b["keep_first_continuous"] = score_smoothed(

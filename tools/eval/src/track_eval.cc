@@ -230,7 +230,7 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
   j["raw"] = error_json(err_raw, body);
   j["clip"] = options.clip_name;
   j["body"] = std::string(body_name(body));
-  j["init"] = options.init == InitMode::truth ? "truth" : "none";
+  j["init"] = init_name(options.init);
   j["input"] = options.i420 ? "i420" : "bgr";
   j["camera"] = options.drawn ? "drawn" : "simulated";
   if (!options.drawn) {

@@ -5,17 +5,15 @@
 #include <cmath>
 
 #include "mocap/core/constraints.h"
+#include "mocap/core/link_lengths.h"
 
 namespace mocap::eval {
 
 void report_lengths(const Scene& scene, const LinkLengths& lengths, BodyKind body,
                     nlohmann::json& out) {
-  for (int l = 0; l < link_count(body); ++l) {
-    const Joints3& t = scene.truth.front();
-    out["link_lengths_px"][link_name(l)] = {
-        {"estimated", lengths.px[l]},
-        {"true", (t[index(kLinks[l].child)] - t[index(kLinks[l].parent)]).norm()}};
-  }
+  const LinkLengths truth = lengths_of(scene.truth.front(), body);
+  for (int l = 0; l < link_count(body); ++l)
+    out["link_lengths_px"][link_name(l)] = {{"estimated", lengths.px[l]}, {"true", truth.px[l]}};
 }
 
 void report_gating(const Scene& scene, const std::vector<PoseEstimate>& online, BodyKind body,

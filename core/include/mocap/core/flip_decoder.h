@@ -176,6 +176,9 @@ class FlipDecoder {
   // Paper's assumption 3: the first frame's 3D pose is known (camera frame, px). Gives the link
   // lengths and restricts the first frame to its signs. Call before the first push().
   void set_initial_pose(const Joints3& pose);
+  // Fixes the link lengths (px), as a calibration pose measures them, with no sign known. Call
+  // before the first push().
+  void set_known_lengths(const LinkLengths& lengths);
   // Adds a pose cost (not owned; must outlive the decoder). Call before the first push().
   void add_unary_cost(const UnaryCost* cost);
 

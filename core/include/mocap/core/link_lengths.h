@@ -1,4 +1,4 @@
-// Link lengths from the 2D sequence itself (paper §4.1), or from a known initial pose.
+// Link lengths from the 2D sequence itself (paper §4.1), from a known initial pose, or as given.
 #pragma once
 
 #include <array>
@@ -7,6 +7,11 @@
 #include "mocap/core/frame_geometry.h"
 
 namespace mocap {
+
+// Each link's 3D length in a pose (camera frame, px).
+LinkLengths lengths_of(const Joints3& pose, BodyKind body);
+// Gives each left/right pair of links their mean length (the model's are symmetric).
+void average_left_right(LinkLengths& lengths, BodyKind body);
 
 // Online estimate: each link's length is a robust maximum of its 2D projections so far (the
 // k-th largest, so that k-1 outliers cannot inflate it), left and right links share the larger
@@ -27,6 +32,9 @@ class LinkLengthEstimator {
   void observe(const Joints2& px);
   // Fixes the lengths from a known 3D pose (camera frame, px); observe() then changes nothing.
   void set_known(const Joints3& pose);
+  // Fixes the lengths as given (e.g. measured in a calibration pose); observe() then changes
+  // nothing.
+  void set_known(const LinkLengths& lengths);
   const LinkLengths& lengths() const { return lengths_; }
   bool known() const { return known_; }
 

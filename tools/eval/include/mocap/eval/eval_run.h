@@ -17,7 +17,11 @@
 
 namespace mocap::eval {
 
-enum class InitMode { truth, none };
+// What the decoder is given at the start: the first true pose (lengths and signs), the link
+// lengths only (what the box's calibration pose measures: every link in the image plane, so no
+// sign), or nothing (lengths estimated online from the 2D).
+enum class InitMode { truth, lengths, none };
+const char* init_name(InitMode init);
 enum class EvidenceMode { none, occlusion };
 
 struct EvalOptions {
@@ -26,6 +30,9 @@ struct EvalOptions {
   SceneOptions scene{};
   DecoderConfig decoder{};
   InitMode init = InitMode::none;
+  // With InitMode::lengths: each calibrated length off by a random share of this std. dev.
+  // (0.03: 3 %), for how much the calibration's precision matters.
+  double length_error = 0;
   // Simulated image evidence pushed with every frame (evidence_sim.h): an idealised tracker.
   EvidenceMode evidence = EvidenceMode::none;
   EvidenceSimOptions evidence_sim{};
