@@ -127,6 +127,7 @@ TEST(FlipDecoder, KnownLengthsLeaveTheFirstSignsFree) {
   decoder.set_known_lengths(lengths);
   const auto out = decode_all(decoder, truth);
   ASSERT_EQ(out.size(), truth.size());
+  EXPECT_TRUE(out.front().geometry.two_state_mask >> link::left_forearm & 1U);  // a sign to get
   EXPECT_EQ(wrong_forearm_signs(out, truth), 0);
   for (int l = 0; l < link_count(BodyKind::upper); ++l)
     EXPECT_FLOAT_EQ(decoder.lengths().px[l], lengths.px[l]) << link_name(l);

@@ -77,6 +77,27 @@ TEST(EvalRun, LengthsInitGivesTheCalibrationsLengthsAndNoSign) {
   EvalOptions o;
   o.init = InitMode::lengths;
   o.scene.body = BodyKind::full;
+  EXPECT_EQ(init_from_name("lengths"), InitMode::lengths);
+  EXPECT_FALSE(init_from_name("calibrated").has_value());
+
+  // Without noise the measurement is exact: the decoder keeps the true lengths, pairs averaged
+  // (online lengths would differ).
+  o.scene.noise_px = 0;
+  o.decoder.noise_px = 0;
+  auto exact = run_eval(excerpt(), o);
+  ASSERT_TRUE(exact.ok()) << exact.error();
+  const auto& e = (*exact)["link_lengths_px"];
+  for (const int l : {link::head, link::torso})
+    EXPECT_FLOAT_EQ(e.at(link_name(l))["estimated"].get<float>(),
+                    e.at(link_name(l))["true"].get<float>())
+        << link_name(l);
+  const float left = e.at(link_name(link::left_forearm))["true"].get<float>();
+  const float right = e.at(link_name(link::right_forearm))["true"].get<float>();
+  EXPECT_FLOAT_EQ(e.at(link_name(link::left_forearm))["estimated"].get<float>(),
+                  0.5f * (left + right));
+
+  o.scene.noise_px = 1;
+  o.decoder.noise_px = 1;
   auto r = run_eval(excerpt(), o);
   ASSERT_TRUE(r.ok()) << r.error();
   EXPECT_EQ((*r)["init"], "lengths");

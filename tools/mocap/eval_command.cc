@@ -25,9 +25,7 @@ int run_eval_command(EvalArgs& a) {
   if (!a.map_path.empty() && !read_map(a.map_path, a.eo.map, error)) return fail(error);
   a.eo.clip_name = a.bvh.substr(a.bvh.find_last_of('/') + 1);
   a.eo.scene.body = *body_from_name(a.body);
-  a.eo.init = a.init == "truth"     ? eval::InitMode::truth
-              : a.init == "lengths" ? eval::InitMode::lengths
-                                    : eval::InitMode::none;
+  a.eo.init = *eval::init_from_name(a.init);
   a.eo.decoder.cost = *cost_from_name(a.cost);
   a.eo.decoder.decoder = *decoder_from_name(a.decoder);
   a.eo.decoder.noise_px = static_cast<float>(a.eo.scene.noise_px);

@@ -28,7 +28,7 @@ int run_track_eval_command(TrackEvalArgs& a) {
   if (!skin) return fail(skin.error());
   a.o.clip_name = a.bvh.substr(a.bvh.find_last_of('/') + 1);
   a.o.body = *body_from_name(a.body);
-  a.o.init = a.init == "truth" ? eval::InitMode::truth : eval::InitMode::none;
+  a.o.init = *eval::init_from_name(a.init);
   a.o.i420 = a.input == "i420";
   a.o.drawn = a.camera == "drawn";
   if (!a.priors.load(a.o.body, a.o.unary_costs, error)) return fail(error);

@@ -243,6 +243,12 @@ const char* init_name(InitMode init) {
   return "none";
 }
 
+std::optional<InitMode> init_from_name(std::string_view name) {
+  for (InitMode m : {InitMode::truth, InitMode::lengths, InitMode::none})
+    if (name == init_name(m)) return m;
+  return std::nullopt;
+}
+
 Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& options) {
   auto clip = parse_bvh(bvh_text);
   if (!clip) return Error{"BVH: " + clip.error()};
@@ -275,8 +281,11 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
                        {"error_rate", options.evidence_sim.error_rate}};
   }
 
-  const LinkLengths calibrated = calibrated_lengths(
-      scene->truth.front(), body, options.scene.noise_px, options.length_error, options.scene.seed);
+  const LinkLengths calibrated =
+      init == InitMode::lengths
+          ? calibrated_lengths(scene->truth.front(), body, options.scene.noise_px,
+                               options.length_error, options.scene.seed)
+          : LinkLengths{};
   double us = 0;
   DecoderStats stats;
   LinkLengths lengths;

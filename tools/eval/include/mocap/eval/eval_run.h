@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -22,6 +23,7 @@ namespace mocap::eval {
 // sign), or nothing (lengths estimated online from the 2D).
 enum class InitMode { truth, lengths, none };
 const char* init_name(InitMode init);
+std::optional<InitMode> init_from_name(std::string_view name);
 enum class EvidenceMode { none, occlusion };
 
 struct EvalOptions {
