@@ -5,7 +5,7 @@ add_library(mocap_eval STATIC ${MOCAP_EVAL_SOURCES})
 # translation unit gcc would pair them with other files' allocations (-Wmismatched-new-delete).
 set_source_files_properties(eval/src/alloc_counter.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(mocap_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/eval/include)
-target_link_libraries(mocap_eval PUBLIC mocap_core mocap_sim nlohmann_json::nlohmann_json ${OpenCV_LIBS} PRIVATE mocap_warnings)
+target_link_libraries(mocap_eval PUBLIC mocap_core mocap_sim nlohmann_json::nlohmann_json ${OpenCV_LIBS} PRIVATE mocap_firmware mocap_warnings)
 target_compile_definitions(mocap_eval PRIVATE MOCAP_DEFAULT_SKIN_MODEL="${PROJECT_SOURCE_DIR}/data/skin/default.skin")
 install(FILES ${PROJECT_SOURCE_DIR}/data/skin/default.skin DESTINATION share/mocapbox/skin)
 

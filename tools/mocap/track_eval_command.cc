@@ -48,9 +48,11 @@ Command add_track_eval_command(CLI::App& app) {
   cmd->add_option("--map", a->map_path, "JSON object: model joint name -> BVH joint name")
       ->check(CLI::ExistingFile);
   cmd->add_option("--body", a->body, "upper | full")->check(CLI::IsMember({"upper", "full"}));
-  cmd->add_option("--init", a->init, "truth (first pose known: calibrates the tracker and the "
-                                     "decoder) | none")
-      ->check(CLI::IsMember({"truth", "none"}));
+  cmd->add_option("--init", a->init,
+                  "truth (first pose known: calibrates the tracker and the decoder) | lengths "
+                  "(the box's take: the calibration pose filmed first, the box's calibration "
+                  "gives the decoder the lengths; the clip's frames scored) | none")
+      ->check(CLI::IsMember({"truth", "lengths", "none"}));
   cmd->add_option("--lag", a->o.lag, "smoother and decoder lag, frames")->check(CLI::Range(0, 1000));
   cmd->add_option("--frames", a->o.max_frames, "track only the first N frames (0: all)")
       ->check(CLI::Range(0, 10000000));

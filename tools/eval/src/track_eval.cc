@@ -11,11 +11,13 @@
 
 #include "mocap/core/bvh.h"
 #include "mocap/core/flip_decoder.h"
+#include "mocap/core/link_lengths.h"
 #include "mocap/core/scene.h"
 #include "mocap/core/skeleton_map.h"
 #include "mocap/core/tracking/tracker.h"
 #include "mocap/eval/metrics.h"
 #include "mocap/eval/track_snapshot.h"
+#include "mocap/firmware/calibration.h"
 #include "mocap/sim/pose_source.h"
 #include "mocap/sim/simulated_camera.h"
 
@@ -85,6 +87,9 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
 
   tracking::TrackerConfig tc;
   tc.body = body;
+  const bool calibrating = options.init == InitMode::lengths;
+  if (calibrating && options.drawn)
+    return Error{"--init lengths films the calibration pose: it needs the simulated camera"};
   auto tracker = tracking::Tracker::create(tc, skin);
   if (!tracker) return Error{tracker.error()};
   tracking::SmootherOptions smo;
@@ -113,6 +118,22 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
   // background, as the box would take it before RECORD.
   sim::CameraOptions co;
   const sim::ClipPoses poses(std::vector<Joints3>(scene->truth.begin(), scene->truth.begin() + static_cast<std::ptrdiff_t>(frames)), scene->fps);
+  // --init lengths: the box's take. The dancer holds the calibration pose for the box's window,
+  // moves into the clip's first pose, then dances; the decoder gets the lengths the box's
+  // calibration measures on the tracked window. Only the clip's frames are scored.
+  constexpr double kHoldS = 1.0, kBlendS = 0.5;
+  const sim::CalibrationThenClip calibration_first(poses, kHoldS, kBlendS);
+  const auto window = static_cast<std::size_t>(std::lround(kHoldS * scene->fps));
+  const std::size_t lead =
+      calibrating ? static_cast<std::size_t>(std::lround((kHoldS + kBlendS) * scene->fps)) : 0;
+  const sim::PoseSource& filmed =
+      calibrating ? static_cast<const sim::PoseSource&>(calibration_first) : poses;
+  frames += lead;
+  std::vector<Joints2> window_joints;
+  std::vector<ImageEvidence> window_evidence;
+  window_joints.reserve(window);
+  window_evidence.reserve(window);
+  firmware::Calibration calibration;
   Joints3 off_stage = sim::zero_joints();
   for (auto& p : off_stage) p = Eigen::Vector3f(-1e5f, 0, 0);
   const sim::StillPose empty(off_stage, 1.0);
@@ -126,7 +147,7 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
     co.look.skin = *tone;
     co.look.costume = *dress;
     co.look.light_level = options.light_level;
-    auto cam = sim::SimulatedCamera::create(co, poses);
+    auto cam = sim::SimulatedCamera::create(co, filmed);
     if (!cam) return Error{"camera: " + cam.error()};
     camera.emplace(std::move(*cam));
     auto cam0 = sim::SimulatedCamera::create(co, empty);
@@ -147,17 +168,35 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
   double track_us = 0;
   MetricsAccumulator metrics(body, scene->mm_per_px), metrics_ev(body, scene->mm_per_px);
   std::vector<tracking::TrackedFrame> raw(frames);
+  const auto add_pose = [&](MetricsAccumulator& m, const PoseEstimate& pose) {
+    if (static_cast<std::size_t>(pose.frame) >= lead)
+      m.add(truth3[static_cast<std::size_t>(pose.frame)], pose.joints);
+  };
+  const auto decode = [&](const Joints2& joints, const ImageEvidence& evidence) {
+    PoseEstimate pose;
+    if (decoder.push(joints, nullptr, pose)) add_pose(metrics, pose);
+    if (decoder_ev.push(joints, &evidence, pose)) add_pose(metrics_ev, pose);
+  };
   const auto score_smoothed = [&](const tracking::TrackedFrame& s) {
     const auto i = static_cast<std::size_t>(s.frame);
     outliers += s.outliers;
-    for (int k = 0; k < joint_count(body); ++k)
-      err_smooth[static_cast<std::size_t>(k)].push_back(
-          (s.joints.joints[static_cast<std::size_t>(k)] - image_of(truth3[i][static_cast<std::size_t>(k)])).norm());
-    PoseEstimate pose;
-    if (decoder.push(s.joints.joints, nullptr, pose))
-      metrics.add(truth3[static_cast<std::size_t>(pose.frame)], pose.joints);
-    if (decoder_ev.push(s.joints.joints, &s.evidence, pose))
-      metrics_ev.add(truth3[static_cast<std::size_t>(pose.frame)], pose.joints);
+    if (i >= lead)
+      for (int k = 0; k < joint_count(body); ++k)
+        err_smooth[static_cast<std::size_t>(k)].push_back(
+            (s.joints.joints[static_cast<std::size_t>(k)] -
+             image_of(truth3[i][static_cast<std::size_t>(k)]))
+                .norm());
+    if (!calibrating || i >= window) return decode(s.joints.joints, s.evidence);
+    // As the box: the window's frames wait for the calibration, then go to the decoders.
+    window_joints.push_back(s.joints.joints);
+    window_evidence.push_back(s.evidence);
+    if (window_joints.size() < window) return;
+    calibration = firmware::calibrate(window_joints, body, kSubjectHeightM);
+    if (calibration.calibrated) {
+      decoder.set_known_lengths(calibration.lengths);
+      decoder_ev.set_known_lengths(calibration.lengths);
+    }
+    for (std::size_t f = 0; f < window; ++f) decode(window_joints[f], window_evidence[f]);
   };
   tracking::TrackedFrame smooth;
   std::ofstream trace;
@@ -183,7 +222,9 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
     const tracking::ImageView view = view_of(bgr);
     const auto t0 = std::chrono::steady_clock::now();
     if (auto s = (*tracker)->track(view, raw[i]); !s) return Error{s.error()};
-    track_us += std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    if (i >= lead)
+      track_us +=
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
     if (i == 0 && options.init == InitMode::truth) {
       decoder.set_initial_pose(truth3[0]);
       decoder_ev.set_initial_pose(truth3[0]);
@@ -196,13 +237,13 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
       if (auto s = write_track_snapshot(options.snapshot_path, bgr, **tracker, raw[i]); !s)
         return Error{s.error()};
     const tracking::TrackedFrame& r = raw[i];
-    found += r.all_parts_found;
-    for (int k = 0; k < joint_count(body); ++k) {
+    if (i >= lead) found += r.all_parts_found;
+    for (int k = 0; i >= lead && k < joint_count(body); ++k) {
       err_raw[static_cast<std::size_t>(k)].push_back(
           (r.joints.joints[static_cast<std::size_t>(k)] - image_of(truth3[i][static_cast<std::size_t>(k)])).norm());
       predicted_joint_frames += r.joints.flags[static_cast<std::size_t>(k)] != tracking::JointFlag::seen;
     }
-    for (int c = 0; c < r.evidence.cue_count; ++c) {
+    for (int c = 0; i >= lead && c < r.evidence.cue_count; ++c) {
       const OcclusionCue& cue = r.evidence.cues[static_cast<std::size_t>(c)];
       const bool right = cue_matches_truth(cue, truth3[i]);
       ++cues;
@@ -223,8 +264,10 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
   }
   while (smoother.flush(smooth)) score_smoothed(smooth);
   PoseEstimate pose;
-  while (decoder.flush(pose)) metrics.add(truth3[static_cast<std::size_t>(pose.frame)], pose.joints);
-  while (decoder_ev.flush(pose)) metrics_ev.add(truth3[static_cast<std::size_t>(pose.frame)], pose.joints);
+  while (decoder.flush(pose)) add_pose(metrics, pose);
+  while (decoder_ev.flush(pose)) add_pose(metrics_ev, pose);
+  if (calibrating && frames <= lead) return Error{"the clip is too short to score after the calibration pose"};
+  frames -= lead;  // the counts below are the clip's frames
 
   nlohmann::json j = error_json(err_smooth, body);
   j["raw"] = error_json(err_raw, body);
@@ -240,6 +283,17 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
   }
   j["frames"] = frames;
   j["lag"] = options.lag;
+  if (calibrating) {
+    nlohmann::json c = {{"calibrated", calibration.calibrated},
+                        {"pose_frames", calibration.pose_frames},
+                        {"window_frames", calibration.window_frames},
+                        {"lead_frames", lead}};
+    const LinkLengths truth = lengths_of(scene->truth.front(), body);
+    for (int l = 0; l < link_count(body); ++l)
+      c["link_lengths_px"][link_name(l)] = {{"calibrated", calibration.lengths.px[l]},
+                                            {"true", truth.px[l]}};
+    j["calibration"] = c;
+  }
   j["found_fraction"] = static_cast<double>(found) / static_cast<double>(std::max<std::size_t>(frames, 1));
   j["not_seen_joint_share"] = static_cast<double>(predicted_joint_frames) /
                               static_cast<double>(std::max<std::size_t>(frames, 1) * static_cast<std::size_t>(joint_count(body)));

@@ -24,6 +24,8 @@ struct TrackEvalOptions {
   std::string clip_name;
   std::vector<std::pair<std::string, std::string>> map;
   BodyKind body = BodyKind::upper;
+  // truth: the first pose calibrates the tracker and the decoder; lengths: the box's take (the
+  // calibration pose filmed before the clip, its lengths from firmware::calibrate); none.
   InitMode init = InitMode::none;
   int lag = 10;               // smoother and decoder
   int max_frames = 0;         // 0: the whole clip
