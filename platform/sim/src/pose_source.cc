@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mocap/core/link_lengths.h"
+
 namespace mocap::sim {
 
 Joints3 zero_joints() {
@@ -56,17 +58,6 @@ bool has_legs(const Joints3& pose) {
   return !all_zero;
 }
 
-LinkLengths lengths_of(const Joints3& pose) {
-  LinkLengths l;
-  const bool legs = has_legs(pose);
-  for (int i = 0; i < kMaxLinks; ++i) {
-    if (!legs && i >= link_count(BodyKind::upper)) break;
-    const float d = (pose[index(kLinks[i].child)] - pose[index(kLinks[i].parent)]).norm();
-    l.px[i] = std::isfinite(d) ? d : 0.0f;
-  }
-  return l;
-}
-
 Joints3 make_tpose(const LinkLengths& lengths, const Eigen::Vector3f& neck, bool legs) {
   using Eigen::Vector3f;
   const auto& l = lengths.px;
@@ -97,7 +88,10 @@ Joints3 make_tpose(const LinkLengths& lengths, const Eigen::Vector3f& neck, bool
 Joints3 make_tpose(const Joints3& reference) {
   const bool legs = has_legs(reference);
   const Eigen::Vector3f& neck = reference[index(Joint::neck)];
-  Joints3 t = make_tpose(lengths_of(reference), neck, legs);
+  LinkLengths lengths = lengths_of(reference, legs ? BodyKind::full : BodyKind::upper);
+  for (float& px : lengths.px)
+    if (!std::isfinite(px)) px = 0;  // a missing joint: its link has no length
+  Joints3 t = make_tpose(lengths, neck, legs);
   if (!legs) return t;
   const auto lowest = [](const Joints3& p) {
     return std::min(p[index(Joint::left_ankle)].y(), p[index(Joint::right_ankle)].y());

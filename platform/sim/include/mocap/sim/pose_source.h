@@ -78,9 +78,6 @@ class CalibrationThenClip final : public PoseSource {
   Joints3 tpose_;
 };
 
-// The link lengths of a pose (3D distances; zero for links whose joints are missing).
-LinkLengths lengths_of(const Joints3& pose);
-
 // The calibration T-pose with these link lengths: facing the camera (the subject's left at +x),
 // upright, arms straight out to the sides, legs straight down, the neck at `neck`. Links of
 // length zero (e.g. no legs) give joints at their parent; set `legs` false to leave the leg
