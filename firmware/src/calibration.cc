@@ -1,4 +1,4 @@
-// The calibration pose: detection, link lengths, the known first pose (see calibration.h).
+// The calibration pose: detection, link lengths, the first pose and scale (see calibration.h).
 #include "mocap/firmware/calibration.h"
 
 #include <algorithm>
@@ -127,7 +127,7 @@ Calibration calibrate(std::span<const Joints2> window, BodyKind body, double dan
   average_left_right(c.lengths, body);
 
   // The pose with the calibrated lengths: directions from the first held frame's 2D links, every
-  // depth 0 (in the image plane), which is what the decoder starts the take from.
+  // depth 0 (in the image plane); its height gives the scale.
   const Joints2& start = frame(first);
   c.initial_pose[static_cast<std::size_t>(index(Joint::neck))] =
       Eigen::Vector3f(at(start, Joint::neck).x(), -at(start, Joint::neck).y(), 0);

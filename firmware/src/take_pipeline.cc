@@ -81,7 +81,9 @@ void TakePipeline::decide(std::span<Pose3Row> out, int& n) {
       calibrate(std::span<const Joints2>(window_.data(), static_cast<std::size_t>(window_size_)),
                 options_.body, options_.dancer_height_m);
   if (calibration_.calibrated) {
-    decoder_->set_initial_pose(calibration_.initial_pose);
+    // Lengths, no sign: every link of the pose lies in the image plane (`mocap eval` and
+    // `mocap track-eval --init lengths` measure this start).
+    decoder_->set_known_lengths(calibration_.lengths);
     metres_per_pixel_ = calibration_.metres_per_pixel;
   }
   decided_ = true;
