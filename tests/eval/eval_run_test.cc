@@ -71,6 +71,35 @@ TEST(EvalRun, KeepFirstNeedsAKnownFirstPose) {
   EXPECT_FALSE((*r)["baselines"].contains("keep_first"));
 }
 
+TEST(EvalRun, SecondPassDecodesAgainWithTheFirstPassFinalLengths) {
+  EvalOptions o;
+  o.scene.body = BodyKind::full;
+  o.baselines = false;
+  auto plain = run_eval(excerpt(), o);
+  ASSERT_TRUE(plain.ok()) << plain.error();
+  o.second_pass = true;
+  auto twice = run_eval(excerpt(), o);
+  ASSERT_TRUE(twice.ok()) << twice.error();
+  EXPECT_FALSE((*plain)["second_pass"].get<bool>());
+  EXPECT_TRUE((*twice)["second_pass"].get<bool>());
+  // The first pass is the plain run.
+  EXPECT_DOUBLE_EQ((*twice)["first_pass"]["flip_accuracy"].get<double>(),
+                   (*plain)["flip_accuracy"].get<double>());
+  EXPECT_DOUBLE_EQ((*twice)["first_pass"]["mpjpe_mm"].get<double>(),
+                   (*plain)["mpjpe_mm"].get<double>());
+  // The second knows the first's final lengths from its first frame, and keeps them.
+  for (const auto& link : (*plain)["link_lengths_px"].items())
+    EXPECT_EQ((*twice)["link_lengths_px"][link.key()]["estimated"], link.value()["estimated"])
+        << link.key();
+  EXPECT_NE((*twice)["mpjpe_mm"].get<double>(), (*plain)["mpjpe_mm"].get<double>());  // not a no-op
+
+  o.init = InitMode::truth;  // only a start with nothing known has a first pass
+  auto truth = run_eval(excerpt(), o);
+  ASSERT_TRUE(truth.ok()) << truth.error();
+  EXPECT_FALSE((*truth)["second_pass"].get<bool>());
+  EXPECT_FALSE(truth->contains("first_pass"));
+}
+
 TEST(EvalRun, LengthsInitGivesTheCalibrationsLengthsAndNoSign) {
   // The box's calibrated start: lengths as the calibration pose measures them (median of 30
   // noisy 2D lengths, left and right equal), no first signs, so no keep_first baseline.

@@ -63,6 +63,9 @@ Command add_eval_command(CLI::App& app) {
                    "with --init lengths: each calibrated length off by a random share of this "
                    "std. dev. (0.03 = 3 %)")
       ->check(CLI::Range(0.0, 0.5));
+  eval->add_flag("--second-pass", eo.second_pass,
+                 "with --init none: decode again with the first pass's final lengths known (a "
+                 "take decoded again at its end; first_pass holds the first's figures)");
   eval->add_option("--cost", a->cost, "depth_change | velocity | angular | hmm")
       ->check(CLI::IsMember({"depth_change", "velocity", "angular", "hmm"}));
   eval->add_option("--decoder", a->decoder, "fast | exhaustive")

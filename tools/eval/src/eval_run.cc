@@ -281,16 +281,28 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
                        {"error_rate", options.evidence_sim.error_rate}};
   }
 
-  const LinkLengths calibrated =
-      init == InitMode::lengths
-          ? calibrated_lengths(scene->truth.front(), body, options.scene.noise_px,
-                               options.length_error, options.scene.seed)
-          : LinkLengths{};
+  LinkLengths known = init == InitMode::lengths
+                          ? calibrated_lengths(scene->truth.front(), body, options.scene.noise_px,
+                                               options.length_error, options.scene.seed)
+                          : LinkLengths{};
   double us = 0;
   DecoderStats stats;
   LinkLengths lengths;
+  const bool second_pass = options.second_pass && init == InitMode::none;
+  nlohmann::json first_pass;
+  if (second_pass) {
+    LinkLengths first_lengths;
+    const std::vector<PoseEstimate> first = decode(*scene, config, InitMode::none, known, evidence,
+                                                   options.unary_costs, us, stats, &first_lengths);
+    known = first_lengths;
+    MetricsAccumulator m(body, scene->mm_per_px);
+    for (std::size_t i = 0; i < first.size(); ++i) m.add(scene->truth[i], first[i].joints);
+    const MetricsSummary s = m.summary();
+    first_pass = {{"flip_accuracy", s.flip_accuracy}, {"mpjpe_mm", s.mpjpe_mm}};
+  }
   const std::vector<PoseEstimate> online =
-      decode(*scene, config, init, calibrated, evidence, options.unary_costs, us, stats, &lengths);
+      decode(*scene, config, second_pass ? InitMode::lengths : init, known, evidence,
+             options.unary_costs, us, stats, &lengths);
   MetricsAccumulator metrics(body, scene->mm_per_px);
   for (std::size_t i = 0; i < online.size(); ++i) metrics.add(scene->truth[i], online[i].joints);
 
@@ -304,6 +316,8 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
   j["yaw_deg"] = options.scene.yaw_deg;
   j["fps"] = scene->fps;
   j["init"] = init_name(init);
+  j["second_pass"] = second_pass;
+  if (second_pass) j["first_pass"] = first_pass;
   j["decode_us_per_frame"] = us;
   j["decoder_stats"] = stats_json(stats);
   j["depth"] = config.continuous_depth ? "continuous" : "clamp";
@@ -333,8 +347,8 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
     whole.batch = true;
     double batch_us = 0;
     DecoderStats batch_stats;
-    const auto batch = decode(*scene, whole, init, calibrated, evidence, options.unary_costs,
-                              batch_us, batch_stats);
+    const auto batch =
+        decode(*scene, whole, init, known, evidence, options.unary_costs, batch_us, batch_stats);
     // The batch decoder's own output (its depth model too, over a 32-frame window).
     MetricsAccumulator whole_metrics(body, scene->mm_per_px);
     for (std::size_t i = 0; i < batch.size(); ++i) whole_metrics.add(scene->truth[i], batch[i].joints);

@@ -35,6 +35,10 @@ struct EvalOptions {
   // With InitMode::lengths: each calibrated length off by a random share of this std. dev.
   // (0.03: 3 %), for how much the calibration's precision matters.
   double length_error = 0;
+  // With InitMode::none: decode the clip a second time, the first pass's final lengths known
+  // from the first frame; what decoding an uncalibrated take again at its end would give (the
+  // box does not). Ignored with the other inits.
+  bool second_pass = false;
   // Simulated image evidence pushed with every frame (evidence_sim.h): an idealised tracker.
   EvidenceMode evidence = EvidenceMode::none;
   EvidenceSimOptions evidence_sim{};
