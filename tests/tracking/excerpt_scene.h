@@ -17,12 +17,17 @@
 
 namespace mocap::test {
 
-// An empty Scene (no truth) when the fixture cannot be read, with the reason as a test failure.
-inline Scene cmu_excerpt_scene() {
+// The excerpt's BVH text (empty when the fixture cannot be read).
+inline std::string cmu_excerpt_bvh() {
   std::ifstream in(std::string(MOCAP_FIXTURES_DIR) + "/cmu_05_02_excerpt.bvh");
   std::stringstream text;
   text << in.rdbuf();
-  auto clip = parse_bvh(text.str());
+  return text.str();
+}
+
+// An empty Scene (no truth) when the fixture cannot be read, with the reason as a test failure.
+inline Scene cmu_excerpt_scene() {
+  auto clip = parse_bvh(cmu_excerpt_bvh());
   if (!clip.ok()) {
     ADD_FAILURE() << clip.error();
     return {};

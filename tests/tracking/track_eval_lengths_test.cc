@@ -1,10 +1,9 @@
 // `mocap track-eval --init lengths`: the box's take, the calibration pose filmed before the clip.
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
 
+#include "excerpt_scene.h"
 #include "mocap/core/body_model.h"
 #include "mocap/eval/track_eval.h"
 #include "tracking_fixtures.h"
@@ -12,19 +11,12 @@
 namespace mocap {
 namespace {
 
-std::string excerpt_text() {
-  std::ifstream in(std::string(MOCAP_FIXTURES_DIR) + "/cmu_05_02_excerpt.bvh");
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 TEST(TrackEval, LengthsInitCalibratesOnThePoseAndScoresTheClipOnly) {
   const auto skin = test::shipped_skin_model();
   eval::TrackEvalOptions o;
   o.init = eval::InitMode::lengths;
   o.max_frames = 40;
-  auto r = eval::run_track_eval(excerpt_text(), skin, o);
+  auto r = eval::run_track_eval(test::cmu_excerpt_bvh(), skin, o);
   ASSERT_TRUE(r.ok()) << r.error();
   const auto& c = (*r)["calibration"];
   EXPECT_TRUE(c["calibrated"].get<bool>());
@@ -48,7 +40,7 @@ TEST(TrackEval, LengthsInitNeedsTheSimulatedCamera) {
   eval::TrackEvalOptions o;
   o.init = eval::InitMode::lengths;
   o.drawn = true;
-  auto r = eval::run_track_eval(excerpt_text(), skin, o);
+  auto r = eval::run_track_eval(test::cmu_excerpt_bvh(), skin, o);
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().find("simulated camera"), std::string::npos) << r.error();
 }

@@ -73,6 +73,14 @@ LinkLengths calibrated_lengths(const Joints3& pose, BodyKind body, double noise_
   return lengths;
 }
 
+// Metrics of a decoder's poses against the scene's truth.
+MetricsSummary score(const Scene& scene, const std::vector<PoseEstimate>& estimates,
+                     BodyKind body) {
+  MetricsAccumulator m(body, scene.mm_per_px);
+  for (std::size_t i = 0; i < estimates.size(); ++i) m.add(scene.truth[i], estimates[i].joints);
+  return m.summary();
+}
+
 // Metrics of a per-frame choice of masks over the decoder's own geometry.
 template <typename MaskOf>
 nlohmann::json score_masks(const Scene& scene, const std::vector<PoseEstimate>& reference,
@@ -295,18 +303,13 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
     const std::vector<PoseEstimate> first = decode(*scene, config, InitMode::none, known, evidence,
                                                    options.unary_costs, us, stats, &first_lengths);
     known = first_lengths;
-    MetricsAccumulator m(body, scene->mm_per_px);
-    for (std::size_t i = 0; i < first.size(); ++i) m.add(scene->truth[i], first[i].joints);
-    const MetricsSummary s = m.summary();
+    const MetricsSummary s = score(*scene, first, body);
     first_pass = {{"flip_accuracy", s.flip_accuracy}, {"mpjpe_mm", s.mpjpe_mm}};
   }
   const std::vector<PoseEstimate> online =
       decode(*scene, config, second_pass ? InitMode::lengths : init, known, evidence,
              options.unary_costs, us, stats, &lengths);
-  MetricsAccumulator metrics(body, scene->mm_per_px);
-  for (std::size_t i = 0; i < online.size(); ++i) metrics.add(scene->truth[i], online[i].joints);
-
-  nlohmann::json j = to_json(metrics.summary(), body);
+  nlohmann::json j = to_json(score(*scene, online, body), body);
   j["clip"] = options.clip_name;
   j["skeleton"] = std::string(map->convention);
   j["cost"] = std::string(cost_name(config.cost));
@@ -350,9 +353,7 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
     const auto batch =
         decode(*scene, whole, init, known, evidence, options.unary_costs, batch_us, batch_stats);
     // The batch decoder's own output (its depth model too, over a 32-frame window).
-    MetricsAccumulator whole_metrics(body, scene->mm_per_px);
-    for (std::size_t i = 0; i < batch.size(); ++i) whole_metrics.add(scene->truth[i], batch[i].joints);
-    b["batch"] = to_json(whole_metrics.summary(), body);
+    b["batch"] = to_json(score(*scene, batch, body), body);
   }
   {
     CandidateGenerator generator(CandidateOptions{body, config.joint_limits, config.collisions});
