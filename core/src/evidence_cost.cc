@@ -1,4 +1,4 @@
-// Occlusion cues as a cost on candidate poses.
+// Occlusion and scale cues as costs on candidate poses.
 #include "mocap/core/evidence_cost.h"
 
 #include <algorithm>
@@ -51,6 +51,77 @@ float occlusion_cost(const Joints3& pose, const ImageEvidence& evidence, BodyKin
     cost -= std::log(std::max(conf * front + (1.0f - conf) * (1.0f - front), 1e-12f));
   }
   return cost;
+}
+
+namespace {
+
+// +1 for each link on the way from the neck to `j`.
+void add_path(Joint j, int sign, std::array<int, kMaxLinks>& coefficient) {
+  for (int l = link_to(j); l >= 0; l = link_to(kLinks[static_cast<std::size_t>(l)].parent))
+    coefficient[static_cast<std::size_t>(l)] += sign;
+}
+
+}  // namespace
+
+void ScaleCueCost::prepare(const FrameGeometry& g, const ImageEvidence& evidence, BodyKind body) {
+  const int joints = joint_count(body);
+  const float floor = std::log1p(kScaleOutlier);
+  cues_ = 0;
+  for (int i = 0; i < evidence.scale_cue_count; ++i) {
+    const ScaleCue& c = evidence.scale_cues[static_cast<std::size_t>(i)];
+    if (c.joint < 0 || c.reference < 0 || c.joint >= joints || c.reference >= joints) continue;
+    if (!std::isfinite(c.depth_px) || !std::isfinite(c.sigma_px)) continue;
+    // d = sum over links of coefficient * (+-offset): links shared by both paths cancel.
+    std::array<int, kMaxLinks> coefficient{};
+    add_path(static_cast<Joint>(c.joint), 1, coefficient);
+    add_path(static_cast<Joint>(c.reference), -1, coefficient);
+    Cue& cue = cue_[static_cast<std::size_t>(cues_++)];
+    cue.count = 0;
+    std::array<float, kMaxPathLinks> step{};  // offset * coefficient, two-state links first
+    int hidden = 0;                           // one-state links, after them
+    std::array<float, kMaxPathLinks> hidden_step{};
+    for (int l = 0; l < kMaxLinks; ++l) {
+      const int k = coefficient[static_cast<std::size_t>(l)];
+      if (k == 0) continue;
+      const auto li = static_cast<std::size_t>(l);
+      if (g.two_state_mask >> l & 1U) {
+        step[static_cast<std::size_t>(cue.count)] = static_cast<float>(k) * g.dz[li];
+        cue.links[static_cast<std::size_t>(cue.count++)] = static_cast<std::int8_t>(l);
+      } else {
+        hidden_step[static_cast<std::size_t>(hidden++)] = static_cast<float>(k) * g.dz_seen[li];
+      }
+    }
+    const float s = std::max(c.sigma_px, 1e-3f);
+    const float inv = 1.0f / (2 * s * s);
+    const int entries = 1 << cue.count, hidden_combos = 1 << hidden;
+    for (int e = 0; e < entries; ++e) {
+      float d = -c.depth_px;  // bit set: the link's child nearer the camera (+offset)
+      for (int b = 0; b < cue.count; ++b)
+        d += (e >> b & 1) ? step[static_cast<std::size_t>(b)] : -step[static_cast<std::size_t>(b)];
+      float likelihood = 0;
+      for (int h = 0; h < hidden_combos; ++h) {
+        float dh = d;
+        for (int b = 0; b < hidden; ++b)
+          dh += (h >> b & 1) ? hidden_step[static_cast<std::size_t>(b)]
+                             : -hidden_step[static_cast<std::size_t>(b)];
+        likelihood += std::exp(-dh * dh * inv);
+      }
+      cue.table[static_cast<std::size_t>(e)] =
+          floor - std::log(likelihood / static_cast<float>(hidden_combos) + kScaleOutlier);
+    }
+  }
+}
+
+float ScaleCueCost::cost(FlipMask mask) const {
+  float sum = 0;
+  for (int i = 0; i < cues_; ++i) {
+    const Cue& cue = cue_[static_cast<std::size_t>(i)];
+    unsigned e = 0;
+    for (int b = 0; b < cue.count; ++b)
+      e |= (mask >> cue.links[static_cast<std::size_t>(b)] & 1U) << b;
+    sum += cue.table[e];
+  }
+  return sum;
 }
 
 }  // namespace mocap

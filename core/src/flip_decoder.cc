@@ -152,6 +152,7 @@ struct FlipDecoder::Impl {
   LinkLengthEstimator lengths;
   std::array<const UnaryCost*, kMaxUnary> unary{};
   int unary_count = 0;
+  ScaleCueCost scale_cues;  // the frame's scale cues, tabulated per mask
   bool has_initial = false;
   FlipMask initial_mask = 0;
   std::uint16_t initial_known = 0;  // links whose initial sign is known (out of the plane)
@@ -274,7 +275,9 @@ void FlipDecoder::Impl::build_layer(Layer& L, const Joints2& px, const ImageEvid
   L.poses = n;
   L.unary.assign(static_cast<std::size_t>(n), 0.0f);
   const bool cues = evidence != nullptr && evidence->cue_count > 0;
-  if (unary_count > 0 || cues) {
+  const bool scale = evidence != nullptr && evidence->scale_cue_count > 0;
+  if (scale) scale_cues.prepare(L.g, *evidence, config.body);
+  if (unary_count > 0 || cues || scale) {
     // Tabulated costs need no pose per candidate; build it only for the others and the cues.
     bool need_pose = cues;
     for (int i = 0; i < unary_count; ++i) {
@@ -291,6 +294,7 @@ void FlipDecoder::Impl::build_layer(Layer& L, const Joints2& px, const ImageEvid
       for (int i = 0; i < unary_count; ++i)
         u += unary[i]->by_mask() ? unary[i]->mask_cost(L.masks[p]) : unary[i]->cost(pose, L.g);
       if (cues) u += occlusion_cost(pose, *evidence, config.body, config.evidence_softness_px);
+      if (scale) u += config.scale_evidence_weight * scale_cues.cost(L.masks[p]);
       L.unary[p] = u;
     }
   }

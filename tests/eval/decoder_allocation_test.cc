@@ -28,6 +28,7 @@ TEST(DecoderAllocation, PushAndFlushAllocateNothingAfterConstruction) {
   }
 }
 
+// Occlusion and scale cues.
 TEST(DecoderAllocation, EvidenceAndContinuousDepthAllocateNothing) {
   const auto truth = test::forearm_swing(60, 20, 3);
   ImageEvidence cues;
@@ -35,6 +36,10 @@ TEST(DecoderAllocation, EvidenceAndContinuousDepthAllocateNothing) {
             Eigen::Vector2f(385, 270), 0.9f});
   cues.add({static_cast<std::int8_t>(link::left_forearm), static_cast<std::int8_t>(link::head),
             Eigen::Vector2f(330, 80), 0.7f});
+  cues.add(ScaleCue{static_cast<std::int8_t>(index(Joint::left_wrist)),
+                    static_cast<std::int8_t>(index(Joint::waist)), 30.0f, 20.0f});
+  cues.add(ScaleCue{static_cast<std::int8_t>(index(Joint::left_ankle)),
+                    static_cast<std::int8_t>(index(Joint::waist)), 0.0f, 20.0f});
   for (BodyKind body : {BodyKind::upper, BodyKind::full}) {
     for (bool batch_window : {false, true}) {
       DecoderConfig config;

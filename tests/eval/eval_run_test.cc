@@ -173,6 +173,23 @@ TEST(EvalRun, BadInputGivesAClearError) {
   EXPECT_NE(m.error().find("NoSuchJoint"), std::string::npos) << m.error();
 }
 
+TEST(EvalRun, ScaleEvidenceIsReportedAndReachesTheDecoder) {
+  EvalOptions o;
+  o.scene.body = BodyKind::full;
+  o.baselines = false;
+  auto plain = run_eval(excerpt(), o);
+  o.scale_evidence = true;
+  o.scale_sim.camera_distance_m = 2;
+  auto scaled = run_eval(excerpt(), o);
+  ASSERT_TRUE(plain.ok() && scaled.ok());
+  EXPECT_FALSE(plain->contains("evidence"));
+  const auto& e = (*scaled)["evidence"]["scale"];
+  EXPECT_EQ(e["cues_per_frame"].get<double>(), 5.0);  // head, hands, feet
+  EXPECT_EQ(e["camera_distance_m"].get<double>(), 2.0);
+  EXPECT_EQ(e["weight"].get<double>(), DecoderConfig{}.scale_evidence_weight);
+  EXPECT_NE((*plain)["mpjpe_mm"].get<double>(), (*scaled)["mpjpe_mm"].get<double>());
+}
+
 TEST(BenchRun, ComparesDecodersOnTheSameFramesAndCountsAllocations) {
   BenchOptions o;
   o.repeats = 1;
@@ -189,8 +206,8 @@ TEST(BenchRun, ComparesDecodersOnTheSameFramesAndCountsAllocations) {
 }
 
 TEST(BenchRun, FastAndExhaustiveFindTheSamePathWithEverythingOn) {
-  // Continuous depth, simulated occlusion cues, re-acquisition (the defaults), the shipped
-  // learned prior at eval's weight and the anatomical priors, both bodies.
+  // Continuous depth, simulated occlusion and scale cues, re-acquisition (the defaults), the
+  // shipped learned prior at eval's weight and the anatomical priors, both bodies.
   auto prior = load_pose_prior(MOCAP_FIXTURES_DIR "/../../data/prior/cmu_pose_prior.bin");
   ASSERT_TRUE(prior.ok()) << prior.error();
   const PosePriorCost learned_upper(*prior, BodyKind::upper, 32.0f);
@@ -204,6 +221,7 @@ TEST(BenchRun, FastAndExhaustiveFindTheSamePathWithEverythingOn) {
   o.exhaustive_frames = 12;
   ASSERT_TRUE(std::isfinite(o.reacquire_nats));
   ASSERT_TRUE(o.evidence && o.continuous_depth);
+  o.scale_evidence = true;  // and the scale cues, tabulated per mask
   o.unary_upper = {&learned_upper, &anatomy_upper};
   o.unary_full = {&learned_full, &anatomy_full};
   auto r = run_bench(excerpt(), o);

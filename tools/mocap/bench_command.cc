@@ -80,6 +80,8 @@ Command add_bench_command(CLI::App& app) {
   bench->add_flag("--anatomy", a->anatomy, "add the anatomical priors");
   bench->add_flag("--no-evidence", [a](std::int64_t) { a->bo.evidence = false; },
                   "push no simulated occlusion cues");
+  bench->add_flag("--scale-evidence", a->bo.scale_evidence,
+                  "also push simulated scale cues (head, hands, feet against the belt; 3 m, 5%)");
   bench->add_flag("--clamp", [a](std::int64_t) { a->bo.continuous_depth = false; },
                   "the paper's clamped depth instead of the depth smoother");
   bench->add_option("--reacquire", a->bo.reacquire_nats,

@@ -1,19 +1,22 @@
 // `mocap eval`: reconstruct a BVH clip from its 2D projection and score it against the clip.
+#include <algorithm>
 #include <limits>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "cli_support.h"
 #include "command.h"
-#include "prior_options.h"
 #include "mocap/eval/eval_run.h"
+#include "prior_options.h"
 
 namespace mocap::cli {
 
 namespace {
 struct EvalArgs {
   std::string bvh, map_path, body = "upper", init = "none", cost = "velocity", decoder = "fast",
-      depth = "continuous", evidence = "none";
+                             depth = "continuous";
+  std::vector<std::string> evidence;
   eval::EvalOptions eo;
   bool json = false;
   PriorOptions priors;
@@ -30,7 +33,11 @@ int run_eval_command(EvalArgs& a) {
   a.eo.decoder.decoder = *decoder_from_name(a.decoder);
   a.eo.decoder.noise_px = static_cast<float>(a.eo.scene.noise_px);
   a.eo.decoder.continuous_depth = a.depth == "continuous";
-  a.eo.evidence = a.evidence == "occlusion" ? eval::EvidenceMode::occlusion : eval::EvidenceMode::none;
+  const auto named = [&](const char* kind) {
+    return std::find(a.evidence.begin(), a.evidence.end(), kind) != a.evidence.end();
+  };
+  a.eo.evidence = named("occlusion") ? eval::EvidenceMode::occlusion : eval::EvidenceMode::none;
+  a.eo.scale_evidence = named("scale");
   if (!a.priors.load(a.eo.scene.body, a.eo.unary_costs, error)) return fail(error);
   auto result = eval::run_eval(text, a.eo);
   if (!result) return fail(a.bvh + ": " + result.error());
@@ -92,14 +99,29 @@ Command add_eval_command(CLI::App& app) {
                    "continuous (smoothed signed depth per link) | clamp (the paper's)")
       ->check(CLI::IsMember({"continuous", "clamp"}));
   eval->add_option("--evidence", a->evidence,
-                   "none | occlusion (cues simulated from the true pose: an idealised tracker)")
-      ->check(CLI::IsMember({"none", "occlusion"}));
+                   "none | occlusion | scale, or both as occlusion,scale: cues simulated from the "
+                   "true pose (an idealised tracker); scale: each part's size under weak "
+                   "perspective")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"none", "occlusion", "scale"}));
   eval->add_option("--evidence-error", eo.evidence_sim.error_rate,
                    "share of simulated cues whose order is reversed")
       ->check(CLI::Range(0.0, 0.49));
   eval->add_option("--evidence-confidence", eo.evidence_sim.confidence,
                    "confidence the simulated cues report (default: 1 - error, at most 0.99)")
       ->check(CLI::Range(0.5, 1.0));
+  eval->add_option("--camera-distance", eo.scale_sim.camera_distance_m,
+                   "metres from the camera to the body, for --evidence scale")
+      ->check(CLI::Range(1.0, 100.0));
+  eval->add_option("--size-error", eo.scale_sim.size_error,
+                   "relative error of each simulated part size, for --evidence scale")
+      ->check(CLI::Range(0.001, 1.0));
+  eval->add_option("--size-drift", eo.scale_sim.size_drift,
+                   "relative error of the simulated part sizes that drifts (1 s correlation)")
+      ->check(CLI::Range(0.0, 1.0));
+  eval->add_option("--scale-weight", eo.decoder.scale_evidence_weight,
+                   "weight of the scale cues' cost in the decoder")
+      ->check(CLI::Range(0.0, 1e6));
   eval->add_flag("--no-limits", [a](std::int64_t) { a->eo.decoder.joint_limits = false; },
                  "no joint-limit constraints");
   eval->add_flag("--no-collisions", [a](std::int64_t) { a->eo.decoder.collisions = false; },

@@ -3,13 +3,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <string>
 #include <vector>
 
 #include "mocap/core/bvh.h"
+#include "mocap/core/scene.h"
 #include "mocap/core/skeleton_map.h"
 #include "mocap/eval/alloc_counter.h"
 #include "mocap/eval/evidence_sim.h"
-#include "mocap/core/scene.h"
 
 namespace mocap::eval {
 namespace {
@@ -70,7 +71,8 @@ Result<nlohmann::json> run_bench(std::string_view bvh_text, const BenchOptions& 
   j["lag"] = options.lag;
   j["noise_px"] = options.noise_px;
   j["depth"] = options.continuous_depth ? "continuous" : "clamp";
-  j["evidence"] = options.evidence ? "occlusion (simulated)" : "none";
+  j["evidence"] = std::string(options.evidence ? "occlusion (simulated)" : "none") +
+                  (options.scale_evidence ? ", scale (simulated)" : "");
   j["reacquire_nats"] = options.reacquire_nats;
   j["max_flips_per_transition"] = options.max_flips_per_transition;
   double allocations = 0;
@@ -95,12 +97,17 @@ Result<nlohmann::json> run_bench(std::string_view bvh_text, const BenchOptions& 
     // Occlusion cues as the tracker will give them (simulated from the truth), made before the
     // timing.
     std::vector<ImageEvidence> evidence;
-    if (options.evidence) {
+    if (options.evidence || options.scale_evidence) {
       OcclusionSimulator sim(body, EvidenceSimOptions{});
-      for (std::size_t i = 0; i < scene->observed.size(); ++i)
-        evidence.push_back(sim.frame(scene->truth[i], scene->observed[i]));
+      ScaleSimulator scale(body, ScaleSimOptions{}, scene->mm_per_px, scene->fps);
+      evidence.resize(scene->observed.size());
+      for (std::size_t i = 0; i < scene->observed.size(); ++i) {
+        if (options.evidence) evidence[i] = sim.frame(scene->truth[i], scene->observed[i]);
+        if (options.scale_evidence) scale.add_frame(scene->truth[i], evidence[i]);
+      }
+      const auto frames = static_cast<double>(std::max<std::size_t>(evidence.size(), 1));
       j["evidence_cues_per_frame_" + name] =
-          static_cast<double>(sim.cues()) / static_cast<double>(std::max<std::int64_t>(sim.frames(), 1));
+          static_cast<double>(sim.cues() + scale.cues()) / frames;
     }
     const Timed fast = run(*scene, config, scene->observed.size(), options.repeats, evidence, unary);
     j["frames_" + name] = scene->observed.size();

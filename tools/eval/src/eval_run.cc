@@ -275,18 +275,34 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
 
   std::vector<ImageEvidence> evidence;
   nlohmann::json evidence_report;
-  if (options.evidence == EvidenceMode::occlusion) {
+  const bool occlusion = options.evidence == EvidenceMode::occlusion;
+  if (occlusion || options.scale_evidence) {
     OcclusionSimulator sim(body, options.evidence_sim);
-    evidence.reserve(scene->observed.size());
-    for (std::size_t i = 0; i < scene->observed.size(); ++i)
-      evidence.push_back(sim.frame(scene->truth[i], scene->observed[i]));
-    const double frames = static_cast<double>(std::max<std::int64_t>(sim.frames(), 1));
-    evidence_report = {{"kind", "occlusion (simulated from the truth)"},
-                       {"cues_per_frame", static_cast<double>(sim.cues()) / frames},
-                       {"reversed_share", sim.cues() ? static_cast<double>(sim.reversed()) /
-                                                           static_cast<double>(sim.cues())
-                                                     : 0.0},
-                       {"error_rate", options.evidence_sim.error_rate}};
+    // The size errors change with the noise seed, so --seed shows their spread too.
+    ScaleSimOptions scale_options = options.scale_sim;
+    scale_options.seed += 1000003 * options.scene.seed;
+    ScaleSimulator scale(body, scale_options, scene->mm_per_px, scene->fps);
+    evidence.resize(scene->observed.size());
+    for (std::size_t i = 0; i < scene->observed.size(); ++i) {
+      if (occlusion) evidence[i] = sim.frame(scene->truth[i], scene->observed[i]);
+      if (options.scale_evidence) scale.add_frame(scene->truth[i], evidence[i]);
+    }
+    const double frames = static_cast<double>(std::max<std::size_t>(evidence.size(), 1));
+    if (occlusion)
+      evidence_report = {{"kind", "occlusion (simulated from the truth)"},
+                         {"cues_per_frame", static_cast<double>(sim.cues()) / frames},
+                         {"reversed_share", sim.cues() ? static_cast<double>(sim.reversed()) /
+                                                             static_cast<double>(sim.cues())
+                                                       : 0.0},
+                         {"error_rate", options.evidence_sim.error_rate}};
+    if (options.scale_evidence)
+      evidence_report["scale"] = {{"kind", "part size against the belt's, weak perspective"},
+                                  {"camera_distance_m", options.scale_sim.camera_distance_m},
+                                  {"size_error", options.scale_sim.size_error},
+                                  {"size_drift", options.scale_sim.size_drift},
+                                  {"drift_seconds", options.scale_sim.drift_seconds},
+                                  {"weight", config.scale_evidence_weight},
+                                  {"cues_per_frame", static_cast<double>(scale.cues()) / frames}};
   }
 
   LinkLengths known = init == InitMode::lengths

@@ -113,4 +113,38 @@ ImageEvidence OcclusionSimulator::frame(const Joints3& truth, const Joints2& px)
   return e;
 }
 
+ScaleSimulator::ScaleSimulator(BodyKind body, const ScaleSimOptions& options, double mm_per_px,
+                               double fps)
+    : body_(body),
+      options_(options),
+      distance_px_(options.camera_distance_m * 1000.0 / mm_per_px),
+      drift_keep_(std::exp(-1.0 / std::max(options.drift_seconds * fps, 1e-6))),
+      rng_(options.seed) {
+  std::normal_distribution<double> unit(0.0, 1.0);
+  std::generate(drift_.begin(), drift_.end(), [&] { return options.size_drift * unit(rng_); });
+}
+
+void ScaleSimulator::add_frame(const Joints3& truth, ImageEvidence& e) {
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const double d = distance_px_;
+  const double z_ref = truth[index(Joint::waist)].z();
+  const double sigma = std::hypot(options_.size_error, options_.size_drift);
+  const auto add = [&](Joint j) {
+    double& drift = drift_[static_cast<std::size_t>(index(j))];
+    drift = drift_keep_ * drift +
+            std::sqrt(1 - drift_keep_ * drift_keep_) * options_.size_drift * unit(rng_);
+    const double error = options_.size_error * unit(rng_) + drift;
+    const double ratio = (d - z_ref) / (d - truth[index(j)].z()) * (1.0 + error);
+    ScaleCue cue;
+    cue.joint = static_cast<std::int8_t>(index(j));
+    cue.reference = static_cast<std::int8_t>(index(Joint::waist));
+    cue.depth_px = static_cast<float>(d * (1.0 - 1.0 / std::max(ratio, 1e-3)));
+    cue.sigma_px = static_cast<float>(d * std::max(sigma, 1e-3));
+    if (e.add(cue)) ++cues_;
+  };
+  for (Joint j : {Joint::head, Joint::left_wrist, Joint::right_wrist}) add(j);
+  if (body_ == BodyKind::full)
+    for (Joint j : {Joint::left_ankle, Joint::right_ankle}) add(j);
+}
+
 }  // namespace mocap::eval

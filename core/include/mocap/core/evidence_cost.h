@@ -1,10 +1,14 @@
-// Scoring candidate poses against the image's occlusion cues (image_evidence.h): which part is
-// in front where two parts overlap in the image.
+// Scoring candidate poses against the image's depth cues (image_evidence.h): which part is in
+// front where two parts overlap in the image, and how far nearer a part is from its image size.
 #pragma once
+
+#include <array>
+#include <cstdint>
 
 #include <Eigen/Core>
 
 #include "mocap/core/body_model.h"
+#include "mocap/core/frame_geometry.h"
 #include "mocap/core/image_evidence.h"
 
 namespace mocap {
@@ -21,5 +25,36 @@ float link_depth_at(const Joints3& pose, int l, const Eigen::Vector2f& at_px);
 // ignored. Allocates nothing.
 float occlusion_cost(const Joints3& pose, const ImageEvidence& evidence, BodyKind body,
                      float softness_px);
+
+// The scale cues (image_evidence.h) as a cost on a frame's flip masks. A cue measures
+// d = z(joint) - z(reference), which is a signed sum of the depth offsets of the links between
+// the two joints; the candidate gives the signs of those that are two-state and their offsets,
+// and a one-state link (its sign is not the search's) adds +-dz_seen with either sign equally
+// likely, so the likelihood is averaged over those: without that, its offset counted as 0 would
+// bias every candidate alike, and a heavily weighted cue would "correct" the bias by flipping
+// another link. Per cue and sign combination: -log(mean exp(-(d - depth)^2 / (2 sigma^2)) +
+// kScaleOutlier) + log(1 + kScaleOutlier), an outlier floor for a part half hidden or changing
+// shape, so a cue costs 0 where the pose agrees and at most about 4.6 nats. Tabulated per frame
+// over the signs of each cue's links (at most 2^7 entries), so a candidate costs a lookup per
+// cue. Fixed memory. Cues naming joints outside the body, or not finite, are ignored.
+inline constexpr float kScaleOutlier = 0.01f;
+
+class ScaleCueCost {
+ public:
+  static constexpr int kMaxPathLinks = 7;  // wrist to the other side's ankle
+
+  void prepare(const FrameGeometry& g, const ImageEvidence& evidence, BodyKind body);
+  float cost(FlipMask mask) const;
+  int cues() const { return cues_; }
+
+ private:
+  struct Cue {
+    std::array<std::int8_t, kMaxPathLinks> links{};  // the two-state links, table index bits
+    int count = 0;
+    std::array<float, 1 << kMaxPathLinks> table{};
+  };
+  std::array<Cue, kMaxScaleCues> cue_{};
+  int cues_ = 0;
+};
 
 }  // namespace mocap

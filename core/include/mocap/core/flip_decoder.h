@@ -109,6 +109,10 @@ struct DecoderConfig {
   // -log(c sigmoid(dz / s) + (1 - c) sigmoid(-dz / s)), dz the candidate's depth difference at
   // the cue's point and s this softness (px): nearer than s both orders are plausible.
   float evidence_softness_px = 4.0f;
+  // Scale cues carry their own sigma (evidence_cost.h); their cost is scaled by this weight,
+  // chosen on the training split with simulated cues (3 m, 5% white error; 16-1024 tried,
+  // docs/RECONSTRUCTION.md); to be chosen again with the tracker's real cues.
+  float scale_evidence_weight = 256.0f;
   // Whole-clip decoding: the ring grows with the clip instead of holding lag+1 layers, and
   // layers are sized to what they hold. Allocates per frame; for offline use only.
   bool batch = false;

@@ -20,6 +20,7 @@ struct BenchOptions {
   int exhaustive_frames = 300;  // the exhaustive decoder is timed on the clip's first frames
   bool continuous_depth = true;  // the depth smoother on (the default decoder)
   bool evidence = true;          // simulated occlusion cues pushed with every frame
+  bool scale_evidence = false;   // and simulated scale cues (evidence_sim.h, its defaults)
   float reacquire_nats = DecoderConfig{}.reacquire_nats;  // the decoder's default
   int max_flips_per_transition = DecoderConfig{}.max_flips_per_transition;
   std::optional<float> resolution_share;  // for both bodies; unset: the decoder's defaults

@@ -42,6 +42,8 @@ struct EvalOptions {
   // Simulated image evidence pushed with every frame (evidence_sim.h): an idealised tracker.
   EvidenceMode evidence = EvidenceMode::none;
   EvidenceSimOptions evidence_sim{};
+  bool scale_evidence = false;  // scale cues under weak perspective, besides any occlusion cues
+  ScaleSimOptions scale_sim{};
   bool baselines = true;
   // Adds "sign_timeline": per frame, the online decoder's signs (sign_timeline_entry, metrics.h).
   bool sign_timeline = false;
