@@ -58,6 +58,10 @@ Result<Scene> make_scene(const std::vector<Joints3>& model_positions_clip_units,
                  std::to_string(options.noise_px)};
   }
   if (!std::isfinite(options.yaw_deg)) return Error{"scene: the camera yaw must be finite"};
+  if (!(options.perspective_distance_px >= 0) || !std::isfinite(options.perspective_distance_px)) {
+    return Error{"scene: the camera distance must be a non-negative number of pixels, got " +
+                 std::to_string(options.perspective_distance_px)};
+  }
 
   const int joints = joint_count(options.body);
   const int head = index(Joint::head);
@@ -122,6 +126,7 @@ Result<Scene> make_scene(const std::vector<Joints3>& model_positions_clip_units,
 
   // Clip frames in the camera frame, before placement; and the mean bounding-box centre.
   std::vector<Joints3d> cam(clip.size());
+  std::vector<Eigen::Vector3d> centres(clip.size());
   Eigen::Vector3d centre_sum = Eigen::Vector3d::Zero();
   for (std::size_t f = 0; f < clip.size(); ++f) {
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
@@ -136,11 +141,25 @@ Result<Scene> make_scene(const std::vector<Joints3>& model_positions_clip_units,
       hi = hi.cwiseMax(cam[f][j]);
     }
     centre_sum += 0.5 * (lo + hi);
+    centres[f] = 0.5 * (lo + hi);
   }
   const Eigen::Vector3d image_centre(kImageWidth / 2.0, -kImageHeight / 2.0, 0.0);
   const Eigen::Vector3d shift = image_centre - centre_sum / static_cast<double>(clip.size());
   for (Joints3d& p : cam) {
     for (int j = 0; j < joints; ++j) p[j] += shift;
+  }
+  // The pinhole camera's distance from z = 0: the asked distance beyond the nearest centre.
+  double distance = 0;
+  if (options.perspective_distance_px > 0) {
+    double nearest = -std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector3d& c : centres) nearest = std::max(nearest, c.z() + shift.z());
+    distance = options.perspective_distance_px + nearest;
+    for (const Joints3d& p : cam)
+      for (int j = 0; j < joints; ++j)
+        if (!(p[j].z() < 0.9 * distance)) {
+          return Error{"scene: the camera, " + std::to_string(options.perspective_distance_px) +
+                       " px from the body, is too near: a joint comes within 10% of it"};
+        }
   }
 
   // Resampling: output frame i at time i / fps, in clip frames s = i / (fps * frame_time).
@@ -152,6 +171,7 @@ Result<Scene> make_scene(const std::vector<Joints3>& model_positions_clip_units,
   Scene scene;
   scene.fps = options.fps;
   scene.mm_per_px = kMmPerPx;
+  scene.camera_distance_px = distance;
   scene.source_frames = static_cast<int>(clip.size());
   scene.source_fps = 1.0 / frame_time;
   scene.truth.resize(outputs);
@@ -181,6 +201,11 @@ Result<Scene> make_scene(const std::vector<Joints3>& model_positions_clip_units,
       truth[j] = p.cast<float>();
       double u = p.x();
       double v = -p.y();
+      if (distance > 0) {
+        const double enlarge = distance / (distance - p.z());
+        u = image_centre.x() + (u - image_centre.x()) * enlarge;
+        v = -image_centre.y() + (v + image_centre.y()) * enlarge;
+      }
       if (noisy) {
         u += noise(rng);
         v += noise(rng);

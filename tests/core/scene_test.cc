@@ -154,6 +154,43 @@ TEST(Scene, RejectsEmptyClipsBadFrameTimesMissingJointsAndZeroHeight) {
   EXPECT_FALSE(make_scene(one, 1.0 / 30, bad_noise).ok());
 }
 
+TEST(Scene, APinholeCameraMovesNearerJointsAwayFromTheImageCentre) {
+  const std::vector<Joints3> clip = moving_clip(20);
+  const Result<Scene> flat = make_scene(clip, 1.0 / 30, quiet(BodyKind::full));
+  SceneOptions o = quiet(BodyKind::full);
+  o.perspective_distance_px = 700;
+  const Result<Scene> near = make_scene(clip, 1.0 / 30, o);
+  ASSERT_TRUE(flat.ok() && near.ok()) << near.error();
+  EXPECT_EQ(flat->camera_distance_px, 0.0);
+  // The clip walks toward the camera: 700 px is counted from the nearest its centre comes.
+  double nearest = -1e9;
+  for (const Joints3& p : flat->truth) {
+    float lo = 1e9f, hi = -1e9f;
+    for (const Eigen::Vector3f& x : p) lo = std::min(lo, x.z()), hi = std::max(hi, x.z());
+    nearest = std::max(nearest, 0.5 * static_cast<double>(lo + hi));
+  }
+  EXPECT_GT(nearest, 0.0);
+  const double d = near->camera_distance_px;
+  EXPECT_NEAR(d, 700.0 + nearest, 1e-3);
+  const Eigen::Vector2d centre(kImageWidth / 2.0, kImageHeight / 2.0);
+  for (std::size_t i = 0; i < flat->truth.size(); ++i) {
+    EXPECT_EQ(near->truth[i], flat->truth[i]);  // the pose itself does not change
+    for (int j = 0; j < kJointCount; ++j) {
+      const double z = near->truth[i][static_cast<std::size_t>(j)].z();
+      const Eigen::Vector2d seen = near->observed[i][static_cast<std::size_t>(j)].cast<double>();
+      const Eigen::Vector2d ortho = flat->observed[i][static_cast<std::size_t>(j)].cast<double>();
+      EXPECT_NEAR((seen - centre).norm(), (ortho - centre).norm() * d / (d - z), 1e-3);
+    }
+  }
+  // Too near: a joint within 10% of the camera.
+  o.perspective_distance_px = 1;
+  const Result<Scene> too_near = make_scene(clip, 1.0 / 30, o);
+  ASSERT_FALSE(too_near.ok());
+  EXPECT_NE(too_near.error().find("too near"), std::string::npos) << too_near.error();
+  o.perspective_distance_px = -5;
+  EXPECT_FALSE(make_scene(clip, 1.0 / 30, o).ok());
+}
+
 TEST(Scene, IgnoresMissingJointsOutsideTheBody) {
   Joints3 p = standing_figure();
   at(p, Joint::left_knee) = Eigen::Vector3f::Constant(kNaN);

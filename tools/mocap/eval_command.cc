@@ -7,6 +7,7 @@
 
 #include "cli_support.h"
 #include "command.h"
+#include "mocap/core/scene.h"
 #include "mocap/eval/eval_run.h"
 #include "prior_options.h"
 
@@ -18,7 +19,7 @@ struct EvalArgs {
                              depth = "continuous";
   std::vector<std::string> evidence;
   eval::EvalOptions eo;
-  bool json = false;
+  bool json = false, perspective = false;
   PriorOptions priors;
 };
 
@@ -38,6 +39,8 @@ int run_eval_command(EvalArgs& a) {
   };
   a.eo.evidence = named("occlusion") ? eval::EvidenceMode::occlusion : eval::EvidenceMode::none;
   a.eo.scale_evidence = named("scale");
+  if (a.perspective)
+    a.eo.scene.perspective_distance_px = a.eo.scale_sim.camera_distance_m * 1000.0 / kMmPerPx;
   if (!a.priors.load(a.eo.scene.body, a.eo.unary_costs, error)) return fail(error);
   auto result = eval::run_eval(text, a.eo);
   if (!result) return fail(a.bvh + ": " + result.error());
@@ -111,8 +114,11 @@ Command add_eval_command(CLI::App& app) {
                    "confidence the simulated cues report (default: 1 - error, at most 0.99)")
       ->check(CLI::Range(0.5, 1.0));
   eval->add_option("--camera-distance", eo.scale_sim.camera_distance_m,
-                   "metres from the camera to the body, for --evidence scale")
+                   "metres from the camera to the body, for --evidence scale and --perspective")
       ->check(CLI::Range(1.0, 100.0));
+  eval->add_flag("--perspective", a->perspective,
+                 "see the 2D joints through a pinhole camera at --camera-distance (default: the "
+                 "protocol's orthographic camera; the decoder still assumes it)");
   eval->add_option("--size-error", eo.scale_sim.size_error,
                    "relative error of each simulated part size, for --evidence scale")
       ->check(CLI::Range(0.001, 1.0));

@@ -281,6 +281,8 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
     // The size errors change with the noise seed, so --seed shows their spread too.
     ScaleSimOptions scale_options = options.scale_sim;
     scale_options.seed += 1000003 * options.scene.seed;
+    if (scene->camera_distance_px > 0)  // the pinhole camera's own distance
+      scale_options.camera_distance_m = scene->camera_distance_px * scene->mm_per_px / 1000;
     ScaleSimulator scale(body, scale_options, scene->mm_per_px, scene->fps);
     evidence.resize(scene->observed.size());
     for (std::size_t i = 0; i < scene->observed.size(); ++i) {
@@ -333,6 +335,10 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
   j["lag"] = config.lag;
   j["noise_px"] = options.scene.noise_px;
   j["yaw_deg"] = options.scene.yaw_deg;
+  if (scene->camera_distance_px > 0) {
+    j["perspective_distance_m"] = options.scene.perspective_distance_px * scene->mm_per_px / 1000;
+    j["camera_distance_m"] = scene->camera_distance_px * scene->mm_per_px / 1000;
+  }
   j["fps"] = scene->fps;
   j["init"] = init_name(init);
   j["second_pass"] = second_pass;

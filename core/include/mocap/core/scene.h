@@ -29,6 +29,10 @@ struct SceneOptions {
   double fps = 30;         // output frame rate, frames per second; > 0
   double noise_px = 1;     // std. dev. of the 2D noise per image coordinate, pixels; >= 0
   std::uint64_t seed = 1;  // seeds the noise generator (std::mt19937_64); one per scene
+  // 0: the protocol's orthographic camera. Otherwise a pinhole camera, its axis through the
+  // image centre, this far (px) from the nearest the body's bounding-box centre comes over the
+  // clip (a walk toward the camera ends this far from it).
+  double perspective_distance_px = 0;
 };
 
 struct Scene {
@@ -39,6 +43,9 @@ struct Scene {
   std::vector<Joints2> observed;
   double fps = 0;               // output frame rate; frame i is at time i / fps
   double mm_per_px = kMmPerPx;  // millimetres per pixel (1700 / 400)
+  // With a pinhole camera: its distance from the z = 0 plane, px; a joint at depth z is seen
+  // D / (D - z) times as far from the image centre. 0: orthographic.
+  double camera_distance_px = 0;
   int source_frames = 0;        // frames in the clip
   double source_fps = 0;        // 1 / the clip's frame time
 };
@@ -58,6 +65,9 @@ struct Scene {
 //  - Resampling: output frame i is at time i / fps, up to the clip's last frame time; joints are
 //    linearly interpolated between the two nearest clip frames (a time that falls on a clip frame
 //    gives that frame's joints exactly).
+//  - Perspective (only if `perspective_distance_px` > 0): each joint's image point is moved away
+//    from the image centre by D / (D - z), D = `camera_distance_px`; `truth` stays the
+//    camera-frame pose. A joint within 10% of D is an error.
 //  - Noise: independent Gaussian noise of std. dev. `noise_px` on every image coordinate, drawn
 //    frame by frame, joint by joint, u then v.
 // Only the body's joints (joint_count(body)) are filled in; the others are zero.
