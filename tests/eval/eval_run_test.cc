@@ -190,6 +190,25 @@ TEST(EvalRun, ScaleEvidenceIsReportedAndReachesTheDecoder) {
   EXPECT_NE((*plain)["mpjpe_mm"].get<double>(), (*scaled)["mpjpe_mm"].get<double>());
 }
 
+TEST(EvalRun, KnownScaleUndoesMostOfWhatAPinholeCameraCosts) {
+  EvalOptions o;
+  o.scene.body = BodyKind::full;
+  o.init = InitMode::truth;
+  o.baselines = false;
+  auto ortho = run_eval(excerpt(), o);
+  o.scene.perspective_distance_px = 2000 / kMmPerPx;  // 2 m
+  auto pinhole = run_eval(excerpt(), o);
+  o.known_scale = true;
+  auto known = run_eval(excerpt(), o);
+  ASSERT_TRUE(ortho.ok() && pinhole.ok() && known.ok());
+  EXPECT_FALSE(ortho->contains("camera_distance_m"));
+  EXPECT_GT((*pinhole)["camera_distance_m"].get<double>(), 2.0);  // from the nearest approach
+  EXPECT_TRUE((*known)["known_scale"].get<bool>());
+  const double flip = (*ortho)["flip_accuracy"];
+  EXPECT_LT(std::abs((*known)["flip_accuracy"].get<double>() - flip),
+            0.5 * std::abs((*pinhole)["flip_accuracy"].get<double>() - flip));
+}
+
 TEST(BenchRun, ComparesDecodersOnTheSameFramesAndCountsAllocations) {
   BenchOptions o;
   o.repeats = 1;

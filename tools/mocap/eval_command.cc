@@ -119,6 +119,9 @@ Command add_eval_command(CLI::App& app) {
   eval->add_flag("--perspective", a->perspective,
                  "see the 2D joints through a pinhole camera at --camera-distance (default: the "
                  "protocol's orthographic camera; the decoder still assumes it)");
+  eval->add_flag("--known-scale", a->eo.known_scale,
+                 "with --perspective: undo the body's scale in every frame from its true depth "
+                 "(an idealised tracker that knows its distance)");
   eval->add_option("--size-error", eo.scale_sim.size_error,
                    "relative error of each simulated part size, for --evidence scale")
       ->check(CLI::Range(0.001, 1.0));

@@ -266,6 +266,14 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
   auto scene = make_scene(model_positions(*clip, *map), clip->frame_time, options.scene);
   if (!scene) return Error{"scene: " + scene.error()};
   if (scene->observed.empty()) return Error{"scene: the clip gives no frames"};
+  if (options.known_scale && scene->camera_distance_px > 0) {
+    const double d = scene->camera_distance_px;
+    const Eigen::Vector2f centre(kImageWidth / 2.0f, kImageHeight / 2.0f);
+    for (std::size_t i = 0; i < scene->observed.size(); ++i) {
+      const auto s = static_cast<float>((d - scene->truth[i][index(Joint::waist)].z()) / d);
+      for (Eigen::Vector2f& p : scene->observed[i]) p = centre + (p - centre) * s;
+    }
+  }
 
   const BodyKind body = options.scene.body;
   DecoderConfig config = options.decoder;
@@ -338,6 +346,7 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
   if (scene->camera_distance_px > 0) {
     j["perspective_distance_m"] = options.scene.perspective_distance_px * scene->mm_per_px / 1000;
     j["camera_distance_m"] = scene->camera_distance_px * scene->mm_per_px / 1000;
+    j["known_scale"] = options.known_scale;
   }
   j["fps"] = scene->fps;
   j["init"] = init_name(init);

@@ -39,6 +39,11 @@ struct EvalOptions {
   // from the first frame; what decoding an uncalibrated take again at its end would give (the
   // box does not). Ignored with the other inits.
   bool second_pass = false;
+  // With a pinhole camera (SceneOptions::perspective_distance_px): each frame's 2D scaled about
+  // the image centre by (D - z_waist) / D with the true waist depth, as if the tracker knew the
+  // body's distance exactly (from the belt's size, say): what following the body's scale would
+  // buy at best. The box does not.
+  bool known_scale = false;
   // Simulated image evidence pushed with every frame (evidence_sim.h): an idealised tracker.
   EvidenceMode evidence = EvidenceMode::none;
   EvidenceSimOptions evidence_sim{};
