@@ -140,8 +140,8 @@ Result<Scene> make_scene(const std::vector<Joints3>& model_positions_clip_units,
       lo = lo.cwiseMin(cam[f][j]);
       hi = hi.cwiseMax(cam[f][j]);
     }
-    centre_sum += 0.5 * (lo + hi);
     centres[f] = 0.5 * (lo + hi);
+    centre_sum += centres[f];
   }
   const Eigen::Vector3d image_centre(kImageWidth / 2.0, -kImageHeight / 2.0, 0.0);
   const Eigen::Vector3d shift = image_centre - centre_sum / static_cast<double>(clip.size());

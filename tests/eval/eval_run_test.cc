@@ -207,6 +207,11 @@ TEST(EvalRun, KnownScaleUndoesMostOfWhatAPinholeCameraCosts) {
   const double flip = (*ortho)["flip_accuracy"];
   EXPECT_LT(std::abs((*known)["flip_accuracy"].get<double>() - flip),
             0.5 * std::abs((*pinhole)["flip_accuracy"].get<double>() - flip));
+  // Without a pinhole camera there is no scale to undo: a clear error, not a silent no-op.
+  o.scene.perspective_distance_px = 0;
+  auto nothing_to_undo = run_eval(excerpt(), o);
+  ASSERT_FALSE(nothing_to_undo.ok());
+  EXPECT_NE(nothing_to_undo.error().find("--perspective"), std::string::npos);
 }
 
 TEST(BenchRun, ComparesDecodersOnTheSameFramesAndCountsAllocations) {

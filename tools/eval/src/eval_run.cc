@@ -266,7 +266,9 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
   auto scene = make_scene(model_positions(*clip, *map), clip->frame_time, options.scene);
   if (!scene) return Error{"scene: " + scene.error()};
   if (scene->observed.empty()) return Error{"scene: the clip gives no frames"};
-  if (options.known_scale && scene->camera_distance_px > 0) {
+  if (options.known_scale && !(scene->camera_distance_px > 0))
+    return Error{"the known scale undoes a pinhole camera's: it needs one (--perspective)"};
+  if (options.known_scale) {
     const double d = scene->camera_distance_px;
     const Eigen::Vector2f centre(kImageWidth / 2.0f, kImageHeight / 2.0f);
     for (std::size_t i = 0; i < scene->observed.size(); ++i) {
@@ -307,7 +309,7 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
                          {"error_rate", options.evidence_sim.error_rate}};
     if (options.scale_evidence)
       evidence_report["scale"] = {{"kind", "part size against the belt's, weak perspective"},
-                                  {"camera_distance_m", options.scale_sim.camera_distance_m},
+                                  {"camera_distance_m", scale_options.camera_distance_m},
                                   {"size_error", options.scale_sim.size_error},
                                   {"size_drift", options.scale_sim.size_drift},
                                   {"drift_seconds", options.scale_sim.drift_seconds},
