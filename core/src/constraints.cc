@@ -92,7 +92,8 @@ constexpr float kHeadMaxLateralCos = cosd(45 + 20);
 // tilt the waist->neck chord against the shoulder girdle, keypoint noise, and above all where
 // skeletons put the neck: Daz/Poser and Bandai-Namco place it part-way up the neck, so the
 // neck-to-shoulder line slopes down far more than the clavicle. Measured with `mocap eval`
-// (truth_violations) on the CMU clips, 50/25 rejected the true pose in up to 74% of a clip's frames.
+// (truth_violations) on the CMU clips, 50/25 rejected the true pose in up to 74% of a clip's
+// frames.
 constexpr float kClavicleMaxElevationSin = sind(40 + 20);
 constexpr float kClavicleMaxDepressionSin = sind(12 + 48);
 
@@ -352,15 +353,15 @@ bool apart(const Capsule& p, const Capsule& q) {
   return !(c.distance_sq < r * r);
 }
 
-Capsule forearm(const Joints3& p, Side s, float h) {
+Capsule forearm_capsule(const Joints3& p, Side s, float h) {
   return {at(p, elbow_of(s)), at(p, wrist_of(s)), kCapsuleRadii.forearm_elbow * h,
           kCapsuleRadii.forearm_wrist * h};
 }
-Capsule torso(const Joints3& p, float h) {
+Capsule torso_capsule(const Joints3& p, float h) {
   const float r = kCapsuleRadii.torso * h;
   return {at(p, Joint::neck), at(p, Joint::waist), r, r};
 }
-Capsule head(const Joints3& p, float h) {
+Capsule head_capsule(const Joints3& p, float h) {
   // A sphere on the head link, head_centre_below_top below the top of the head (at most the
   // whole link, for a short one).
   const Vec3& top = at(p, Joint::head);
@@ -372,17 +373,17 @@ Capsule head(const Joints3& p, float h) {
     centre += link * (std::min(kCapsuleRadii.head_centre_below_top * h, length) / length);
   return {centre, centre, r, r};
 }
-Capsule thigh(const Joints3& p, Side s, float h) {
+Capsule thigh_capsule(const Joints3& p, Side s, float h) {
   return {at(p, hip_of(s)), at(p, knee_of(s)), kCapsuleRadii.thigh_hip * h,
           kCapsuleRadii.thigh_knee * h};
 }
-Capsule distal_thigh(const Joints3& p, Side s, float h) {
-  Capsule c = thigh(p, s, h);
+Capsule distal_thigh_capsule(const Joints3& p, Side s, float h) {
+  Capsule c = thigh_capsule(p, s, h);
   c.a += kThighCollisionStart * (c.b - c.a);
   c.ra += kThighCollisionStart * (c.rb - c.ra);
   return c;
 }
-Capsule shank(const Joints3& p, Side s, float h) {
+Capsule shank_capsule(const Joints3& p, Side s, float h) {
   return {at(p, knee_of(s)), at(p, ankle_of(s)), kCapsuleRadii.shank_knee * h,
           kCapsuleRadii.shank_ankle * h};
 }
@@ -405,39 +406,43 @@ template <Side S>
 bool forearm_vs_torso(const Joints3& p, const ConstraintContext& ctx) {
   constexpr std::uint16_t kReads = chain_mask({wrist_of(S), Joint::waist});
   const float h = ctx.height_px;
-  return !judgeable(p, ctx, kReads) || apart(forearm(p, S, h), torso(p, h));
+  return !judgeable(p, ctx, kReads) || apart(forearm_capsule(p, S, h), torso_capsule(p, h));
 }
 
 template <Side S>
 bool forearm_vs_head(const Joints3& p, const ConstraintContext& ctx) {
   constexpr std::uint16_t kReads = chain_mask({wrist_of(S), Joint::head});
   const float h = ctx.height_px;
-  return !judgeable(p, ctx, kReads) || apart(forearm(p, S, h), head(p, h));
+  return !judgeable(p, ctx, kReads) || apart(forearm_capsule(p, S, h), head_capsule(p, h));
 }
 
 bool forearm_vs_forearm(const Joints3& p, const ConstraintContext& ctx) {
   constexpr std::uint16_t kReads = chain_mask({Joint::left_wrist, Joint::right_wrist});
   const float h = ctx.height_px;
-  return !judgeable(p, ctx, kReads) || apart(forearm(p, Side::left, h), forearm(p, Side::right, h));
+  return !judgeable(p, ctx, kReads) ||
+         apart(forearm_capsule(p, Side::left, h), forearm_capsule(p, Side::right, h));
 }
 
 template <Side Arm, Side Leg>
 bool forearm_vs_thigh(const Joints3& p, const ConstraintContext& ctx) {
   constexpr std::uint16_t kReads = chain_mask({wrist_of(Arm), knee_of(Leg)});
   const float h = ctx.height_px;
-  return !judgeable(p, ctx, kReads) || apart(forearm(p, Arm, h), distal_thigh(p, Leg, h));
+  return !judgeable(p, ctx, kReads) ||
+         apart(forearm_capsule(p, Arm, h), distal_thigh_capsule(p, Leg, h));
 }
 
 bool thigh_vs_thigh(const Joints3& p, const ConstraintContext& ctx) {
   constexpr std::uint16_t kReads = chain_mask({Joint::left_knee, Joint::right_knee});
   const float h = ctx.height_px;
-  return !judgeable(p, ctx, kReads) || apart(thigh(p, Side::left, h), thigh(p, Side::right, h));
+  return !judgeable(p, ctx, kReads) ||
+         apart(thigh_capsule(p, Side::left, h), thigh_capsule(p, Side::right, h));
 }
 
 bool shank_vs_shank(const Joints3& p, const ConstraintContext& ctx) {
   constexpr std::uint16_t kReads = chain_mask({Joint::left_ankle, Joint::right_ankle});
   const float h = ctx.height_px;
-  return !judgeable(p, ctx, kReads) || apart(shank(p, Side::left, h), shank(p, Side::right, h));
+  return !judgeable(p, ctx, kReads) ||
+         apart(shank_capsule(p, Side::left, h), shank_capsule(p, Side::right, h));
 }
 
 // --- Tables --------------------------------------------------------------------------------------

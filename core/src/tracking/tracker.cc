@@ -1,6 +1,8 @@
 #include "mocap/core/tracking/tracker.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <string>
 
 namespace mocap::tracking {
@@ -57,6 +59,10 @@ Status Tracker::track(const ImageView& view, TrackedFrame& out) {
   out.frame = frames_++;
   out.all_parts_found = parts_.all_found();
   out.outliers = 0;
+  const PartState& face = parts_.part(Part::head);
+  out.face_size = face.status == PartStatus::found && !face.merged
+                      ? std::sqrt(face.area_seen)
+                      : std::numeric_limits<float>::quiet_NaN();
   return Ok{};
 }
 

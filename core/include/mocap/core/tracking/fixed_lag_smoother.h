@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "mocap/core/body_model.h"
@@ -23,6 +24,9 @@ struct TrackedFrame {
   ImageEvidence evidence;
   bool all_parts_found = false;
   int outliers = 0;  // joints the smoother's gate rejected (smoothed frames only)
+  // sqrt of the face blob's area when it was seen whole this frame, px; NaN otherwise. Through
+  // a pinhole camera it grows as the dancer comes nearer (core BodyScale, the upper body).
+  float face_size = std::numeric_limits<float>::quiet_NaN();
 };
 
 struct SmootherOptions {
