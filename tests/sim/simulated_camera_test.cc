@@ -200,20 +200,31 @@ TEST(SimulatedCamera, TruthScalesWithTheImageSizeAndMarksVisibleJoints) {
   for (int j = 0; j < kJointCount; ++j) EXPECT_TRUE(t.visible[j]) << j;
 }
 
-TEST(SimulatedCamera, WeakPerspectiveEnlargesADancerNearerTheCamera) {
+TEST(SimulatedCamera, APinholeCameraEnlargesADancerNearerItAndHerParts) {
   Joints3 near = test::tpose();
   for (auto& j : near) j.z() += 100;
   const StillPose still(near, 1);
   CameraOptions o;
-  o.weak_perspective_distance_px = 1000;
+  o.sensor.noise_sigma = 0;
+  auto ortho_camera = make_camera(o, still);
+  o.pinhole_distance_px = 1000;
   auto camera = make_camera(o, still);
   cv::Mat f = camera.allocate_frame();
-  FrameTruth t = camera.allocate_truth();
+  FrameTruth t = camera.allocate_truth(), ortho = ortho_camera.allocate_truth();
   ASSERT_TRUE(camera.capture(f, t).ok());
-  const float span =
-      t.joints2[index(Joint::left_wrist)].x() - t.joints2[index(Joint::right_wrist)].x();
-  const float ortho = near[index(Joint::left_wrist)].x() - near[index(Joint::right_wrist)].x();
-  EXPECT_NEAR(span / ortho, 1000.0 / 900.0, 1e-4);
+  ASSERT_TRUE(ortho_camera.capture(f, ortho).ok());
+  const auto span = [](const Joints2& j) {
+    return j[index(Joint::left_wrist)].x() - j[index(Joint::right_wrist)].x();
+  };
+  EXPECT_NEAR(span(t.joints2) / span(ortho.joints2), 1000.0 / 900.0, 1e-4);
+  // The 3D truth stays the orthographic pose.
+  for (int j = 0; j < kJointCount; ++j) EXPECT_EQ(t.joints3[j], ortho.joints3[j]) << j;
+  // The face is drawn larger too: its area by about the square.
+  const auto face_area = [](const FrameTruth& truth) {
+    return cv::countNonZero(truth.labels == static_cast<int>(PartLabel::skin_head));
+  };
+  EXPECT_NEAR(static_cast<double>(face_area(t)) / face_area(ortho), std::pow(1000.0 / 900.0, 2),
+              0.05);
 }
 
 TEST(SimulatedCamera, BadOptionsAndBuffersAreRejectedByName) {

@@ -90,7 +90,8 @@ DancerRenderer::DancerRenderer(int width, int height, const Appearance& look, bo
   depth_ = cv::Mat(height, width, CV_32FC1, cv::Scalar(-std::numeric_limits<double>::infinity()));
 }
 
-void DancerRenderer::render(const Joints3& pose, float body_height_px) {
+void DancerRenderer::render(const Joints3& pose, float body_height_px,
+                            const Magnification& magnification) {
   const cv::Size size = out_.size();
   // Undo the last render where it drew.
   if (!drawn_.empty()) {
@@ -103,7 +104,7 @@ void DancerRenderer::render(const Joints3& pose, float body_height_px) {
   }
   const bool legs = has_legs(pose);
   detail::Solids solids;
-  detail::build_solids(pose, body_height_px, legs, solids);
+  detail::build_solids(pose, body_height_px, magnification, legs, solids);
   drawn_ = cv::Rect();
   for (int i = 0; i < solids.count; ++i) {
     const detail::Solid& s = solids.items[i];

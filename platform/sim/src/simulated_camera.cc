@@ -85,8 +85,8 @@ Status validate(const CameraOptions& o) {
     return range_error("repeat probability", s.repeat_probability, "[0, 0.5]");
   if (!(o.pose_width > 0 && o.pose_height > 0)) return Error{"pose frame size must be positive"};
   if (!(o.body_height_px > 0)) return range_error("body height", o.body_height_px, "(0, inf) px");
-  if (!(o.weak_perspective_distance_px == 0 || o.weak_perspective_distance_px >= o.pose_height))
-    return range_error("weak perspective distance", o.weak_perspective_distance_px,
+  if (!(o.pinhole_distance_px == 0 || o.pinhole_distance_px >= o.pose_height))
+    return range_error("pinhole distance", o.pinhole_distance_px,
                        "0 (orthographic) or >= the pose frame's height");
   return validate(o.look);
 }
@@ -151,36 +151,37 @@ bool SimulatedCamera::repeats(std::int64_t sequence) const {
          uniform(options_.seed, sequence, 2) < s.repeat_probability;
 }
 
-Joints3 SimulatedCamera::to_image(const Joints3& pose) const {
+void SimulatedCamera::to_image(const Joints3& pose, Joints3& ortho, Joints3& seen,
+                               Magnification& m) const {
   const bool legs = has_legs(pose);
   const int joints = legs ? kJointCount : kUpperJointCount;
-  // Weak perspective: the whole body scaled by its mean depth, about the pose frame's centre.
-  double perspective = 1;
-  if (options_.weak_perspective_distance_px > 0) {
-    double z = 0;
-    for (int j = 0; j < joints; ++j) z += pose[j].z();
-    z /= joints;
-    perspective =
-        options_.weak_perspective_distance_px / (options_.weak_perspective_distance_px - z);
-  }
+  const double d = options_.pinhole_distance_px;
   const double cx = options_.pose_width / 2, cy = -options_.pose_height / 2;
   const double scale = options_.height / options_.pose_height;
-  Joints3 out = zero_joints();
+  ortho = zero_joints();
+  seen = zero_joints();
+  m = no_magnification();
   for (int j = 0; j < joints; ++j) {
     const Eigen::Vector3d p = pose[j].cast<double>();
-    const double x = cx + (p.x() - cx) * perspective, y = cy + (p.y() - cy) * perspective;
-    out[j] = Eigen::Vector3d(options_.width / 2.0 + (x - cx) * scale,
-                             -options_.height / 2.0 + (y - cy) * scale, p.z() * perspective * scale)
-                 .cast<float>();
+    const double k = d > 0 ? d / std::max(d - p.z(), 0.1 * d) : 1.0;
+    m[j] = static_cast<float>(k);
+    const auto image = [&](double enlarge) -> Eigen::Vector3f {
+      return Eigen::Vector3d(options_.width / 2.0 + (p.x() - cx) * enlarge * scale,
+                             -options_.height / 2.0 + (p.y() - cy) * enlarge * scale, p.z() * scale)
+          .cast<float>();
+    };
+    ortho[j] = image(1.0);
+    seen[j] = image(k);
   }
-  return out;
 }
 
 void SimulatedCamera::expose(std::int64_t sequence) {
   const double t = static_cast<double>(sequence) / options_.fps;
-  const Joints3 pose = to_image(poses_->pose_at(t));
+  Joints3 ortho, seen;
+  Magnification magnification;
+  to_image(poses_->pose_at(t), ortho, seen, magnification);
   const double scale = options_.height / options_.pose_height;
-  renderer_.render(pose, static_cast<float>(options_.body_height_px * scale));
+  renderer_.render(seen, static_cast<float>(options_.body_height_px * scale), magnification);
 
   // Sensor: out = clamp(in * gain + noise), in fixed point (12 fractional bits), each row reading
   // the pre-drawn noise from its own random place.
@@ -206,10 +207,10 @@ void SimulatedCamera::expose(std::int64_t sequence) {
   last_.timestamp_s = t;
   last_.repeated = false;
   last_.pose_time_s = t;
-  last_.joints3 = pose;
-  last_.legs = has_legs(pose);
+  last_.joints3 = ortho;
+  last_.legs = has_legs(ortho);
   for (int j = 0; j < kJointCount; ++j)
-    last_.joints2[j] = Eigen::Vector2f(pose[j].x(), -pose[j].y());
+    last_.joints2[j] = Eigen::Vector2f(seen[j].x(), -seen[j].y());
   last_.visible = renderer_.visible();
   renderer_.labels().copyTo(last_.labels);
   have_exposure_ = true;

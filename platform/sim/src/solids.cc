@@ -149,8 +149,12 @@ bool intersect(const Solid& s, double x, double y, Hit& hit) {
                                            : ellipsoid_hit(s, x, y, hit);
 }
 
-void build_solids(const Joints3& pose, double height_px, bool legs, Solids& out) {
-  const double H = height_px;
+void build_solids(const Joints3& pose, double height_px, const Magnification& magnification,
+                  bool legs, Solids& out) {
+  // The body height at a joint's depth.
+  const auto H = [&](Joint j) {
+    return height_px * static_cast<double>(magnification[static_cast<std::size_t>(index(j))]);
+  };
   const CapsuleRadii& r = kCapsuleRadii;
   out.count = 0;
   auto add = [&out](const Solid& s) { out.items[out.count++] = s; };
@@ -164,13 +168,14 @@ void build_solids(const Joints3& pose, double height_px, bool legs, Solids& out)
   // (slightly above, so the joint's own pixel is on the head).
   const Vector3d head_up = unit_or(head - neck, Vector3d::UnitY());
   const Eigen::Matrix3d head_axes = body_axes(head_up, shoulder_line);
-  const double head_half_height = r.head_centre_below_top * H;
+  const double head_half_height = r.head_centre_below_top * H(Joint::head);
   const Vector3d head_centre = head - head_up * head_half_height;
-  add(ellipsoid(
-      BodyPart::head, head_centre, head_axes,
-      Vector3d(r.head * H, head_half_height * 1.06, ansur::kHeadLength / 2 / ansur::kStature * H)));
+  add(ellipsoid(BodyPart::head, head_centre, head_axes,
+                Vector3d(r.head * H(Joint::head), head_half_height * 1.06,
+                         ansur::kHeadLength / 2 / ansur::kStature * H(Joint::head))));
   // Neck: ANSUR neck circumference ~ 380 mm.
-  add(round_cone(BodyPart::neck, neck, head_centre, 0.033 * H, 0.033 * H));
+  add(round_cone(BodyPart::neck, neck, head_centre, 0.033 * H(Joint::neck),
+                 0.033 * H(Joint::head)));
 
   // Torso: a chest and an abdomen ellipsoid along neck -> waist, as wide as the shoulders.
   const Vector3d torso = neck - waist;
@@ -178,8 +183,8 @@ void build_solids(const Joints3& pose, double height_px, bool legs, Solids& out)
   const Vector3d up = unit_or(torso, Vector3d::UnitY());
   const Eigen::Matrix3d torso_axes = body_axes(up, shoulder_line);
   const double clavicle = 0.5 * ((ls - neck).norm() + (rs - neck).norm());
-  const double chest_half_width = std::max(0.09 * H, 0.85 * clavicle);
-  const double depth = r.torso * H;
+  const double chest_half_width = std::max(0.09 * H(Joint::neck), 0.85 * clavicle);
+  const double depth = r.torso * H(Joint::waist);
   add(ellipsoid(BodyPart::chest, neck - up * (0.36 * torso_len), torso_axes,
                 Vector3d(chest_half_width, 0.5 * torso_len, depth)));
   const Vector3d lh = at(pose, Joint::left_hip), rh = at(pose, Joint::right_hip);
@@ -192,9 +197,9 @@ void build_solids(const Joints3& pose, double height_px, bool legs, Solids& out)
   // Belt: a flat band round the abdomen at the waist joint, a little proud of the dress.
   const double fall = abdomen_rise / abdomen_half_height;
   const double section = std::sqrt(std::max(0.0, 1 - fall * fall));
-  add(ellipsoid(
-      BodyPart::belt, waist, pelvis_axes,
-      Vector3d(1.07 * section * abdomen_half_width, 0.028 * H, 1.12 * section * 0.92 * depth)));
+  add(ellipsoid(BodyPart::belt, waist, pelvis_axes,
+                Vector3d(1.07 * section * abdomen_half_width, 0.028 * H(Joint::waist),
+                         1.12 * section * 0.92 * depth)));
 
   // Arms: costume sleeves to the elbow, bare forearms and hands.
   const struct {
@@ -208,12 +213,16 @@ void build_solids(const Joints3& pose, double height_px, bool legs, Solids& out)
   };
   for (const auto& arm : arms) {
     const Vector3d s = at(pose, arm.shoulder), e = at(pose, arm.elbow), w = at(pose, arm.wrist);
-    add(round_cone(arm.clavicle, neck, s, 1.15 * r.upper_arm * H, r.upper_arm * H));
-    add(round_cone(arm.upper, s, e, r.upper_arm * H, 1.05 * r.forearm_elbow * H));
-    add(round_cone(arm.fore, e, w, r.forearm_elbow * H, r.forearm_wrist * H));
+    add(round_cone(arm.clavicle, neck, s, 1.15 * r.upper_arm * H(Joint::neck),
+                   r.upper_arm * H(arm.shoulder)));
+    add(round_cone(arm.upper, s, e, r.upper_arm * H(arm.shoulder),
+                   1.05 * r.forearm_elbow * H(arm.elbow)));
+    add(round_cone(arm.fore, e, w, r.forearm_elbow * H(arm.elbow), r.forearm_wrist * H(arm.wrist)));
     // Hand: about 0.108 H long (Winter Fig. 4.1), palm centre ~0.05 H past the wrist.
     const Vector3d along = unit_or(w - e, -Vector3d::UnitY());
-    add(round_cone(arm.hand, w + along * (0.02 * H), w + along * (0.07 * H), 0.024 * H, 0.02 * H));
+    const double hand = H(arm.wrist);
+    add(round_cone(arm.hand, w + along * (0.02 * hand), w + along * (0.07 * hand), 0.024 * hand,
+                   0.02 * hand));
   }
 
   if (!legs) return;
@@ -232,12 +241,14 @@ void build_solids(const Joints3& pose, double height_px, bool legs, Solids& out)
   };
   for (const auto& leg : leg_parts) {
     const Vector3d h = at(pose, leg.hip), k = at(pose, leg.knee), a = at(pose, leg.ankle);
-    add(round_cone(leg.thigh, h, k, r.thigh_hip * H, r.thigh_knee * H));
-    add(round_cone(leg.shank, k, a, r.shank_knee * H, 1.15 * r.shank_ankle * H));
+    add(round_cone(leg.thigh, h, k, r.thigh_hip * H(leg.hip), r.thigh_knee * H(leg.knee)));
+    add(round_cone(leg.shank, k, a, r.shank_knee * H(leg.knee),
+                   1.15 * r.shank_ankle * H(leg.ankle)));
     // Foot: ~0.152 H long (Winter), the ankle ~0.04 H above the sole, a quarter from the heel.
-    const Vector3d sole = a - Vector3d::UnitY() * (0.02 * H);
-    add(round_cone(leg.foot, sole - facing * (0.02 * H), sole + facing * (0.1 * H), 0.024 * H,
-                   0.018 * H));
+    const double foot = H(leg.ankle);
+    const Vector3d sole = a - Vector3d::UnitY() * (0.02 * foot);
+    add(round_cone(leg.foot, sole - facing * (0.02 * foot), sole + facing * (0.1 * foot),
+                   0.024 * foot, 0.018 * foot));
   }
 }
 

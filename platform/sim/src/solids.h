@@ -44,8 +44,11 @@ struct Solids {
   int count = 0;
 };
 
-// The body of `pose` (image px) with sizes as shares of `height_px`. Legs only when `legs`.
-void build_solids(const Joints3& pose, double height_px, bool legs, Solids& out);
+// The body of `pose` (image px) with sizes as shares of `height_px`, each part's times the
+// magnification of the joints it joins (a pinhole camera's; all 1 for an orthographic one).
+// Legs only when `legs`.
+void build_solids(const Joints3& pose, double height_px, const Magnification& magnification,
+                  bool legs, Solids& out);
 
 // Bit (1 << BodyPart) of each solid a joint joins: the joint is visible where one of them is in
 // front.

@@ -39,6 +39,15 @@ inline constexpr int kBodyPartCount = 19;
 inline constexpr std::uint8_t kNoPart = 255;  // part_ids() value of background pixels
 PartLabel label_of(BodyPart p);
 
+// Per joint, how much larger a pinhole camera shows what is at the joint's depth than an
+// orthographic one (D / (D - z)); all 1 for an orthographic camera.
+using Magnification = std::array<float, kJointCount>;
+inline Magnification no_magnification() {
+  Magnification m;
+  m.fill(1.0f);
+  return m;
+}
+
 class DancerRenderer {
  public:
   // Allocates every buffer (width x height) and paints the background. `blur`: 3x3 binomial
@@ -47,9 +56,11 @@ class DancerRenderer {
 
   // Renders `pose` (image pixels: x right, y up, z toward the camera; pixel (col, row) samples
   // the point x = col, y = -row). Solid sizes are shares of `body_height_px` (anthropometry);
-  // lengths come from the pose. Legs are drawn when the pose has them (pose_source.h has_legs).
-  // Allocates nothing.
-  void render(const Joints3& pose, float body_height_px);
+  // lengths come from the pose; each part is as much larger as `magnification` says at its
+  // joints (the pose's positions are already the camera's). Legs are drawn when the pose has
+  // them (pose_source.h has_legs). Allocates nothing.
+  void render(const Joints3& pose, float body_height_px,
+              const Magnification& magnification = no_magnification());
 
   // Results of the last render(), valid until the next one.
   [[nodiscard]] const cv::Mat& image() const { return out_; }       // CV_8UC3, BGR

@@ -45,9 +45,12 @@ struct CameraOptions {
   // height / pose_height and centred horizontally into the image.
   double pose_width = 640, pose_height = 480;
   double body_height_px = 400;  // the dancer's height in the pose frame (make_scene's 400 px)
-  // 0: orthographic. Otherwise weak perspective: the camera is this far (pose-frame px) from
-  // z = 0, and each frame is scaled about the image centre by D / (D - mean joint z).
-  double weak_perspective_distance_px = 0;
+  // 0: orthographic. Otherwise a pinhole camera this far (pose-frame px) from z = 0, looking
+  // along -z through the pose frame's centre (a level camera at that height): a joint dz nearer
+  // is seen D / (D - dz) times as far from the centre, and the parts at it as much larger. The
+  // truth's joints2 are what it sees; its joints3 stay the orthographic pose (the decoder's frame
+  // at z = 0). Joints nearer than D / 10 are drawn as if at D / 10.
+  double pinhole_distance_px = 0;
   std::uint64_t seed = 1;  // noise, drift, drops and repeats; the same seed gives the same frames
 };
 
@@ -61,7 +64,7 @@ struct FrameTruth {
   double pose_time_s = 0;      // time of the pose shown
   // Joints the pose lacks (legs of an upper-body pose) are zero. allocate_truth() zeroes them.
   Joints2 joints2;  // true image joints, px (u right, v down)
-  Joints3 joints3;  // true 3D joints, image px (x right, y up, z toward the camera)
+  Joints3 joints3;  // true 3D joints, image px (x right, y up, z toward the camera), orthographic
   std::array<bool, kJointCount> visible{};  // see DancerRenderer::visible()
   bool legs = false;                        // the pose had legs (joints 9..14 meaningful)
   cv::Mat labels;                           // CV_8UC1 PartLabel image (allocate_truth() sizes it)
@@ -98,7 +101,9 @@ class SimulatedCamera {
   [[nodiscard]] bool dropped(std::int64_t sequence) const;
   [[nodiscard]] bool repeats(std::int64_t sequence) const;
   void expose(std::int64_t sequence);  // renders and applies the sensor into bgr_/last truth
-  Joints3 to_image(const Joints3& pose) const;
+  // The pose in image px as an orthographic camera sees it, and as this one does (with each
+  // joint's magnification).
+  void to_image(const Joints3& pose, Joints3& ortho, Joints3& seen, Magnification& m) const;
 
   CameraOptions options_;
   const PoseSource* poses_;
