@@ -123,6 +123,11 @@ Calibration calibrate(std::span<const Joints2> window, BodyKind body, double dan
       static_cast<float>(first) > kLatestStartShare * static_cast<float>(n))
     return not_calibrated(held, n, first);
   measure_lengths();  // over the held frames only
+  if (body == BodyKind::full) {
+    c.floor_row = pose_values([](const Joints2& p) {
+      return std::max(at(p, Joint::left_ankle).y(), at(p, Joint::right_ankle).y());
+    });
+  }
   // Left and right are the same length in the model (anthropometry, and the decoder assumes so).
   average_left_right(c.lengths, body);
 

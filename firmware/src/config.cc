@@ -127,6 +127,8 @@ void read_decoder(const json& j, DecoderOptions& d, std::string* error) {
       r.fail("cost", "must be depth_change, velocity, angular or hmm (got \"" + cost + "\")");
   }
   r.number("noise_px", d.noise_px, 0.01, 20);
+  r.boolean("follow_floor", d.follow_floor);
+  r.boolean("follow_face", d.follow_face);
   r.refuse_unknown();
 }
 
@@ -222,7 +224,9 @@ json config_to_json(const BoxConfig& c) {
       {"decoder",
        {{"lag", c.decoder.lag},
         {"cost", std::string(cost_name(c.decoder.cost))},
-        {"noise_px", c.decoder.noise_px}}},
+        {"noise_px", c.decoder.noise_px},
+        {"follow_floor", c.decoder.follow_floor},
+        {"follow_face", c.decoder.follow_face}}},
       {"calibration", {{"enabled", c.calibration.enabled}, {"seconds", c.calibration.seconds}}},
       {"take",
        {{"review_video", c.take.review_video},

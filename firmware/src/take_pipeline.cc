@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace mocap::firmware {
 
@@ -13,8 +14,22 @@ TakePipeline::TakePipeline(const PipelineOptions& options)
               ? std::max(1, static_cast<int>(std::lround(options.calibration_s * options.fps)))
               : 0),
       window_(static_cast<std::size_t>(std::max(window_capacity_, 1))),
+      window_faces_(window_.size()),
       metres_per_pixel_(options.default_metres_per_pixel),
-      confidence_ring_(static_cast<std::size_t>(window_capacity_ + options.lag + 4)) {
+      confidence_ring_(static_cast<std::size_t>(window_capacity_ + options.lag + 4 +
+                                                options.scale_half_window)) {
+  const bool follow = options.body == BodyKind::full ? options.follow_floor : options.follow_face;
+  if (follow && options.calibrate) {
+    BodyScaleConfig scale;
+    scale.source = scale_source();
+    scale.principal_point = principal_point();
+    // Until a calibration sets it: one valid for either source.
+    scale.reference = static_cast<float>(options.height);
+    scale.half_window = options.scale_half_window;
+    scale_ = std::make_unique<BodyScale>(scale);
+    delayed_.resize(static_cast<std::size_t>(scale.half_window + 1));
+    scratch_.resize(window_.size());
+  }
   decoder_config_.body = options.body;
   decoder_config_.cost = options.cost;
   decoder_config_.lag = options.lag;
@@ -34,6 +49,21 @@ void TakePipeline::begin_take() {
   calibration_ = Calibration{};
   metres_per_pixel_ = options_.default_metres_per_pixel;
   frames_ = 0;
+  released_ = 0;
+  scale_active_ = false;
+  body_scale_ = 1.0f;
+}
+
+ScaleSource TakePipeline::scale_source() const {
+  return options_.body == BodyKind::full ? ScaleSource::floor : ScaleSource::face;
+}
+
+float TakePipeline::face_reference() {
+  const auto end = static_cast<std::size_t>(window_size_);
+  const auto first =
+      std::min(static_cast<std::size_t>(std::max(calibration_.first_pose_frame, 0)), end);
+  return face_reference_size(std::span<const float>(window_faces_).subspan(first, end - first),
+                             scratch_);
 }
 
 const LinkLengths& TakePipeline::lengths() const { return decoder_->lengths(); }
@@ -85,10 +115,41 @@ void TakePipeline::decide(std::span<Pose3Row> out, int& n) {
     // `mocap track-eval --init lengths` measure this start).
     decoder_->set_known_lengths(calibration_.lengths);
     metres_per_pixel_ = calibration_.metres_per_pixel;
+    // A floor row above the horizon (a camera looking down at a dancer far off, or not level),
+    // or a face never seen whole, cannot be followed: the scale stays as calibrated.
+    if (scale_) {
+      BodyScaleConfig c = scale_->config();
+      c.reference = c.source == ScaleSource::floor ? calibration_.floor_row : face_reference();
+      if (validate(c).ok()) {
+        scale_->reset(c.reference);
+        scale_active_ = true;
+      }
+    }
   }
   decided_ = true;
   for (int f = 0; f < window_size_; ++f)
-    if (decoder_->push(window_[static_cast<std::size_t>(f)], estimate_)) emit(estimate_, out, n);
+    feed(window_[static_cast<std::size_t>(f)], window_faces_[static_cast<std::size_t>(f)], nullptr,
+         out, n);
+}
+
+void TakePipeline::feed(const Joints2& joints, float face_size, const ImageEvidence* evidence,
+                        std::span<Pose3Row> out, int& n) {
+  if (!scale_active_) {
+    if (decoder_->push(joints, evidence, estimate_)) emit(estimate_, out, n);
+    return;
+  }
+  Delayed& d = delayed_[static_cast<std::size_t>(scale_->pushed()) % delayed_.size()];
+  d.joints = joints;
+  d.evidence = evidence ? *evidence : ImageEvidence{};
+  float scale = 1;
+  if (scale_->push(joints, face_size, scale)) release(scale, out, n);
+}
+
+void TakePipeline::release(float scale, std::span<Pose3Row> out, int& n) {
+  Delayed& d = delayed_[static_cast<std::size_t>(released_++) % delayed_.size()];
+  body_scale_ = scale;
+  BodyScale::unscale(d.joints, scale, principal_point());
+  if (decoder_->push(d.joints, &d.evidence, estimate_)) emit(estimate_, out, n);
 }
 
 int TakePipeline::push(const TrackedFrame& frame, std::span<Pose3Row> out) {
@@ -96,17 +157,20 @@ int TakePipeline::push(const TrackedFrame& frame, std::span<Pose3Row> out) {
   confidence_ring_[static_cast<std::size_t>(frames_) % confidence_ring_.size()] = frame.confidence;
   ++frames_;
   if (!decided_) {
+    window_faces_[static_cast<std::size_t>(window_size_)] = frame.face_size;
     window_[static_cast<std::size_t>(window_size_++)] = frame.joints;
     if (window_size_ == window_capacity_) decide(out, n);
     return n;
   }
-  if (decoder_->push(frame.joints, &frame.evidence, estimate_)) emit(estimate_, out, n);
+  feed(frame.joints, frame.face_size, &frame.evidence, out, n);
   return n;
 }
 
 int TakePipeline::finish(std::span<Pose3Row> out) {
   int n = 0;
   if (!decided_) decide(out, n);  // a take shorter than the calibration window
+  float scale = 1;
+  while (scale_active_ && scale_->flush(scale)) release(scale, out, n);
   while (static_cast<std::size_t>(n) < out.size() && decoder_->flush(estimate_))
     emit(estimate_, out, n);
   return n;

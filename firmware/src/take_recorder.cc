@@ -35,6 +35,8 @@ PipelineOptions pipeline_options(const BoxConfig& c, std::vector<const UnaryCost
   o.lag = c.decoder.lag;
   o.cost = c.decoder.cost;
   o.noise_px = c.decoder.noise_px;
+  o.follow_floor = c.decoder.follow_floor;
+  o.follow_face = c.decoder.follow_face;
   o.calibrate = c.calibration.enabled;
   o.calibration_s = c.calibration.seconds;
   o.dancer_height_m = c.dancer_height_m;
@@ -120,7 +122,13 @@ void TakeRecorder::emit_rows(int n) {
                       {"pose_frames", c.pose_frames},
                       {"window_frames", c.window_frames},
                       {"first_pose_frame", c.first_pose_frame},
-                      {"metres_per_pixel", pipeline_->metres_per_pixel()}};
+                      {"metres_per_pixel", pipeline_->metres_per_pixel()},
+                      {"follows_scale", pipeline_->follows_scale()}};
+  if (pipeline_->follows_scale()) {
+    const bool floor = pipeline_->scale_source() == ScaleSource::floor;
+    j["scale_source"] = floor ? "floor" : "face";
+    j[floor ? "floor_row_px" : "face_size_px"] = pipeline_->scale_reference();
+  }
   if (c.calibrated) {
     nlohmann::json lengths, lengths_px;
     for (int l = 0; l < link_count(config_.body); ++l) {

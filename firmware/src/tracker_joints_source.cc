@@ -49,6 +49,7 @@ void TrackerJointsSource::hand_on(TrackedFrame& out) {
   out.joints = smooth_.joints.joints;
   out.confidence = smooth_.joints.confidence;
   out.evidence = smooth_.evidence;
+  out.face_size = smooth_.face_size;
   out.found = false;
   for (float c : out.confidence) out.found = out.found || c > 0;
 }

@@ -1,11 +1,12 @@
 // Google Benchmark: the box's whole per-frame work at 640x480, 30 fps, as the frame loop does it
 // while recording: joints from the frame, the take's 2D row, the decoder (full body, lag 10), the
-// 3D rows, the review-video copy (Arg 1), and the hand-off to the writer thread, which writes a
-// real take to a temp folder meanwhile. Rendering the simulated frame is the camera's job and
-// is not timed (manual time). 900 frames = a 30 s take starting with the calibration pose.
-// Counters: frame_us_mean (the same as the reported time), frame_us_worst (the slowest frame,
-// the calibration decision included, where the window's 30 frames reach the decoder at once),
-// frame_us_worst_after_calibration, and budget_share (mean / 33.3 ms).
+// 3D rows, the review-video copy (first arg 1), and the hand-off to the writer thread, which writes
+// a real take to a temp folder meanwhile. Rendering the simulated frame is the camera's job and is
+// not timed (manual time). 900 frames = a 30 s take starting with the calibration pose. Counters:
+// frame_us_mean (the same as the reported time), frame_us_worst (the slowest frame, the calibration
+// decision included, where the window's 30 frames reach the decoder at once),
+// frame_us_worst_after_calibration, and budget_share (mean / 33.3 ms). Second arg 1: the take
+// follows the body's scale from the feet (decoder.follow_floor; its scale counters).
 //
 // The joints source is the simulated camera's truth until the tracker lands; then the tracker
 // belongs in this loop.
@@ -28,6 +29,7 @@ using namespace mocap;
 
 void BM_BoxFramePipeline(benchmark::State& state) {
   const bool video = state.range(0) != 0;
+  const bool follow_floor = state.range(1) != 0;
   std::ifstream in(MOCAP_BENCH_CLIP);
   std::stringstream text;
   text << in.rdbuf();
@@ -46,6 +48,7 @@ void BM_BoxFramePipeline(benchmark::State& state) {
   (void)(*camera)->start();
   firmware::TruthJointsSource source(**camera, 1.0, 1);
   firmware::PipelineOptions po;
+  po.follow_floor = follow_floor;
   firmware::TakePipeline pipeline(po);
   firmware::WriterOptions wo;
   wo.video_slots = video ? 6 : 0;
@@ -100,11 +103,14 @@ void BM_BoxFramePipeline(benchmark::State& state) {
   state.counters["budget_share"] = mean / (1e6 / 30.0);
   state.counters["writer_overruns"] = static_cast<double>(writer.stats().ring_overruns);
   state.counters["video_frames_dropped"] = static_cast<double>(writer.stats().video_dropped);
+  state.counters["follows_scale"] = pipeline.follows_scale() ? 1 : 0;
+  state.counters["last_body_scale"] = pipeline.body_scale();
   std::filesystem::remove_all(dir);
 }
 BENCHMARK(BM_BoxFramePipeline)
-    ->Arg(0)
-    ->Arg(1)
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({0, 1})
     ->Iterations(900)
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond);

@@ -12,7 +12,16 @@
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
+#include "mocap/core/body_model.h"
+
 namespace mocap::firmware::testing {
+
+// A pose's image joints (camera frame px, y up) as the tracker gives them (v down).
+inline Joints2 project(const Joints3& p) {
+  Joints2 j{};
+  for (std::size_t i = 0; i < p.size(); ++i) j[i] = {p[i].x(), -p[i].y()};
+  return j;
+}
 
 // A fresh folder under the build's temp area, named after the running test.
 inline std::filesystem::path scratch_dir() {

@@ -147,6 +147,8 @@ TEST(BoxTrackerTake, TheCalibrationPoseGivesTheDancersLinkLengths) {
   const json& c = t.take["calibration"];
   ASSERT_TRUE(c["calibrated"].get<bool>()) << c.dump();
   EXPECT_LE(c["first_pose_frame"].get<int>(), 2) << c.dump();
+  // The body's scale is not followed unless asked (decoder.follow_floor).
+  EXPECT_FALSE(c["follows_scale"].get<bool>()) << c.dump();
   auto dancer = platform::SimDancer::from_bvh(
       read_text(std::string(MOCAP_FIXTURES_DIR) + "/cmu_05_02.bvh"), {});
   ASSERT_TRUE(dancer.ok());

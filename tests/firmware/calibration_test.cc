@@ -12,11 +12,7 @@
 namespace mocap::firmware {
 namespace {
 
-Joints2 project(const Joints3& p) {
-  Joints2 j{};
-  for (std::size_t i = 0; i < p.size(); ++i) j[i] = {p[i].x(), -p[i].y()};
-  return j;
-}
+using testing::project;
 
 TEST(Calibration, RecoversLinkLengthsAndAFirstPoseFromANoisyCalibrationPose) {
   auto dancer = platform::SimDancer::from_bvh(
@@ -37,6 +33,11 @@ TEST(Calibration, RecoversLinkLengthsAndAFirstPoseFromANoisyCalibrationPose) {
     EXPECT_NEAR(c.lengths.px[l], dancer->lengths().px[l], 2.0) << link_name(l);
   for (const auto& j : c.initial_pose) EXPECT_EQ(j.z(), 0.0f);
   EXPECT_NEAR(c.metres_per_pixel, kMmPerPx / 1000.0, 0.05 * kMmPerPx / 1000.0);
+  // Where the floor is: the lower ankle's row.
+  const Joints2 still = project(dancer->calibration_pose());
+  const auto row = [&still](Joint j) { return still[static_cast<std::size_t>(index(j))].y(); };
+  EXPECT_NEAR(c.floor_row, std::max(row(Joint::left_ankle), row(Joint::right_ankle)), 1.0);
+  EXPECT_GT(c.floor_row, 240.0f);
 }
 
 TEST(Calibration, ADancingFirstFrameIsNoCalibration) {

@@ -18,6 +18,8 @@ TEST(Config, EmptyObjectGivesTheDefaults) {
   EXPECT_EQ(c->gpio.record_line, 17);
   EXPECT_EQ(c->body, BodyKind::full);
   EXPECT_TRUE(c->take.review_video);
+  EXPECT_FALSE(c->decoder.follow_floor);
+  EXPECT_FALSE(c->decoder.follow_face);
 }
 
 TEST(Config, TheShippedDefaultConfigParsesAndRoundTrips) {
@@ -54,6 +56,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{R"({"gpio": {"mark_line": 17}})", "gpio: the five lines must all be different"},
         BadCase{R"({"body": "legs"})", "body: must be upper or full"},
         BadCase{R"({"decoder": {"cost": "magic"}})", "decoder.cost: must be"},
+        BadCase{R"({"decoder": {"follow_floor": 1}})",
+                "decoder.follow_floor: must be true or false"},
         BadCase{R"({"take": {"flush_interval_s": 5}})", "take.flush_interval_s: must be between"},
         BadCase{R"({"take": 3})", "take: must be an object"},
         BadCase{R"([1, 2])", "expected a JSON object"},

@@ -14,7 +14,7 @@ namespace {
 using namespace testing;
 using nlohmann::json;
 
-void expect_no_allocations_after_start_up(const char* joints) {
+void expect_no_allocations_after_start_up(const char* joints, bool follow_floor = false) {
   const auto dir = scratch_dir();
   json events = json::array();
   // Frame 30; calibration decided at frame 60 (truth), or at 70 on the tracker, whose joints come
@@ -27,6 +27,7 @@ void expect_no_allocations_after_start_up(const char* joints) {
   write_text(dir / "s.json", s.dump());
   BoxConfig config;
   config.take.review_video = false;  // OpenCV's MJPG encoder allocates (on the writer thread)
+  config.decoder.follow_floor = follow_floor;
   SimRunOptions o;
   o.scenario_path = (dir / "s.json").string();
   o.out_dir = (dir / "takes").string();
@@ -51,6 +52,10 @@ TEST(BoxAllocations, NoneWhileRecordingOrReadyAfterStartUpOnTheTruthSource) {
 
 TEST(BoxAllocations, NoneWhileRecordingOrReadyAfterStartUpOnTheTracker) {
   expect_no_allocations_after_start_up("tracker");
+}
+
+TEST(BoxAllocations, NoneWhileRecordingOrReadyFollowingTheFloor) {
+  expect_no_allocations_after_start_up("truth", /*follow_floor=*/true);
 }
 
 }  // namespace

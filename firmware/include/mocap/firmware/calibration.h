@@ -22,6 +22,9 @@ struct Calibration {
     return p;
   }();
   double metres_per_pixel = 0;
+  // Full body: the lower ankle's image row, px (v down), the median over the held frames; where
+  // the floor is at the calibration distance (core BodyScale's reference). 0 for the upper body.
+  float floor_row = 0;
   int pose_frames = 0;  // frames of the window held in the calibration pose
   int window_frames = 0;
   int first_pose_frame = -1;  // the first of them (`initial_pose` has its directions)

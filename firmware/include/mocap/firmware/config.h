@@ -41,6 +41,11 @@ struct DecoderOptions {
   int lag = 10;
   CostKind cost = CostKind::velocity;
   double noise_px = 1.0;
+  // Follow the dancer's scale from the feet (full body, the camera level) and from the face
+  // (upper body); PipelineOptions. Both off by default: through the tracker the feet trade sign
+  // accuracy for MPJPE and the face gains nothing (docs/TRACKING.md).
+  bool follow_floor = false;
+  bool follow_face = false;
 };
 
 struct CalibrationConfig {

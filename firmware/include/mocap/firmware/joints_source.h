@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 
 #include "mocap/core/body_model.h"
 #include "mocap/core/image_evidence.h"
@@ -19,6 +20,9 @@ struct TrackedFrame {
   Joints2 joints{};                             // image px, u right, v down
   std::array<float, kJointCount> confidence{};  // per joint, in [0, 1]
   ImageEvidence evidence{};                     // depth order cues for the decoder
+  // The face blob's size when seen whole (tracking::TrackedFrame), NaN otherwise or on a source
+  // that does not measure it: the upper body's scale (core BodyScale).
+  float face_size = std::numeric_limits<float>::quiet_NaN();
   bool found = false;                           // a dancer is in view
 };
 

@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "mocap/core/body_scale.h"
 #include "mocap/core/flip_decoder.h"
 #include "mocap/firmware/calibration.h"
 #include "mocap/firmware/joints_source.h"
@@ -26,6 +27,13 @@ struct PipelineOptions {
   double default_metres_per_pixel = 0.00425;
   int width = 640;
   int height = 480;
+  // With a calibration pose: follow the body's scale (core BodyScale) from the feet (full body; a
+  // level camera, principal point at the image centre) or from the face's size (upper body), so
+  // that a dancer who walks toward the camera keeps the calibrated lengths. The frames wait
+  // scale_half_window more.
+  bool follow_floor = false;
+  bool follow_face = false;
+  int scale_half_window = BodyScaleConfig{}.half_window;
   std::vector<const UnaryCost*> unary_costs;  // pose priors (not owned; outlive the pipeline)
 };
 
@@ -53,22 +61,45 @@ class TakePipeline {
   int finish(std::span<Pose3Row> out);
 
   // Rows push() or finish() can give at most at once.
-  int max_rows_per_push() const { return window_capacity_ + options_.lag + 2; }
+  int max_rows_per_push() const { return window_capacity_ + options_.lag + scale_delay() + 2; }
   bool calibration_decided() const { return decided_; }
   const Calibration& calibration() const { return calibration_; }
   double metres_per_pixel() const { return metres_per_pixel_; }
   // The decoder's link lengths (px): calibrated, or estimated online so far.
   const LinkLengths& lengths() const;
+  // Whether this take follows the body's scale (from what: scale_source()), and the last
+  // frame's scale (1: as at calibration; 2: twice as large in the image).
+  bool follows_scale() const { return scale_active_; }
+  ScaleSource scale_source() const;
+  // What the scale is measured against (BodyScaleConfig::reference) while it is followed.
+  float scale_reference() const { return scale_ ? scale_->config().reference : 0.0f; }
+  float body_scale() const { return body_scale_; }
 
  private:
   void decide(std::span<Pose3Row> out, int& n);
   void emit(const PoseEstimate& estimate, std::span<Pose3Row> out, int& n);
+  // To the decoder, through the body scale's delay when it is on.
+  void feed(const Joints2& joints, float face_size, const ImageEvidence* evidence,
+            std::span<Pose3Row> out, int& n);
+  void release(float scale, std::span<Pose3Row> out, int& n);
+  int scale_delay() const { return scale_ ? scale_->lag() : 0; }
+  Eigen::Vector2f principal_point() const {
+    return {0.5f * static_cast<float>(options_.width), 0.5f * static_cast<float>(options_.height)};
+  }
+
+  struct Delayed {
+    Joints2 joints{};
+    ImageEvidence evidence{};
+  };
+  // The calibration window's face sizes from its first held frame: their median (NaN: none).
+  float face_reference();
 
   PipelineOptions options_;
   DecoderConfig decoder_config_;
   std::unique_ptr<FlipDecoder> decoder_;
   int window_capacity_;
   std::vector<Joints2> window_;  // the calibration window's 2D joints
+  std::vector<float> window_faces_;  // and face sizes
   int window_size_ = 0;
   bool decided_ = false;
   Calibration calibration_;
@@ -76,6 +107,12 @@ class TakePipeline {
   std::vector<std::array<float, kJointCount>> confidence_ring_;  // by frame % size
   std::int64_t frames_ = 0;
   PoseEstimate estimate_{};
+  std::unique_ptr<BodyScale> scale_;  // with calibration and the body's follow_* only
+  std::vector<Delayed> delayed_;      // frames waiting for their scale, by frame % size
+  std::vector<float> scratch_;        // the window's face sizes, for their median
+  std::int64_t released_ = 0;
+  bool scale_active_ = false;
+  float body_scale_ = 1.0f;
 };
 
 }  // namespace mocap::firmware
