@@ -198,12 +198,12 @@ TEST(EvalRun, KnownScaleUndoesMostOfWhatAPinholeCameraCosts) {
   auto ortho = run_eval(excerpt(), o);
   o.scene.perspective_distance_px = 2000 / kMmPerPx;  // 2 m
   auto pinhole = run_eval(excerpt(), o);
-  o.known_scale = true;
+  o.body_scale.mode = BodyScaleMode::truth;
   auto known = run_eval(excerpt(), o);
   ASSERT_TRUE(ortho.ok() && pinhole.ok() && known.ok());
   EXPECT_FALSE(ortho->contains("camera_distance_m"));
   EXPECT_GT((*pinhole)["camera_distance_m"].get<double>(), 2.0);  // from the nearest approach
-  EXPECT_TRUE((*known)["known_scale"].get<bool>());
+  EXPECT_EQ((*known)["body_scale"]["mode"], "truth");
   const double flip = (*ortho)["flip_accuracy"];
   EXPECT_LT(std::abs((*known)["flip_accuracy"].get<double>() - flip),
             0.5 * std::abs((*pinhole)["flip_accuracy"].get<double>() - flip));
@@ -212,6 +212,52 @@ TEST(EvalRun, KnownScaleUndoesMostOfWhatAPinholeCameraCosts) {
   auto nothing_to_undo = run_eval(excerpt(), o);
   ASSERT_FALSE(nothing_to_undo.ok());
   EXPECT_NE(nothing_to_undo.error().find("--perspective"), std::string::npos);
+}
+
+TEST(EvalRun, FloorScaleFollowsTheBodyFromItsFeet) {
+  EvalOptions o;
+  o.scene.body = BodyKind::full;
+  o.init = InitMode::lengths;
+  o.baselines = false;
+  o.scene.perspective_distance_px = 2000 / kMmPerPx;  // 2 m
+  auto pinhole = run_eval(excerpt(), o);
+  o.body_scale.mode = BodyScaleMode::floor;
+  auto floor = run_eval(excerpt(), o);
+  ASSERT_TRUE(pinhole.ok() && floor.ok());
+  const auto& report = (*floor)["body_scale"];
+  EXPECT_EQ(report["mode"], "floor");
+  EXPECT_EQ(report["half_window"].get<int>(), BodyScaleConfig{}.half_window);
+  EXPECT_GT(report["reference_row_px"].get<double>(), kImageHeight / 2.0);
+  EXPECT_LT(report["mean_error"].get<double>(), 0.05);
+  EXPECT_LT((*floor)["mpjpe_mm"].get<double>(), (*pinhole)["mpjpe_mm"].get<double>());
+  // The feet are needed, and a pinhole camera to undo.
+  o.scene.body = BodyKind::upper;
+  auto upper = run_eval(excerpt(), o);
+  ASSERT_FALSE(upper.ok());
+  EXPECT_NE(upper.error().find("full body"), std::string::npos);
+  o.scene.body = BodyKind::full;
+  o.scene.perspective_distance_px = 0;
+  EXPECT_FALSE(run_eval(excerpt(), o).ok());
+}
+
+TEST(EvalRun, FaceScaleFollowsTheUpperBody) {
+  // The whole CMU 05_02 (the excerpt's 2 s are too short for a 1 s window to show).
+  static const std::string clip = read(MOCAP_FIXTURES_DIR "/cmu_05_02.bvh");
+  EvalOptions o;
+  o.scene.body = BodyKind::upper;
+  o.init = InitMode::lengths;
+  o.baselines = false;
+  o.scene.perspective_distance_px = 2000 / kMmPerPx;  // 2 m
+  auto pinhole = run_eval(clip, o);
+  o.body_scale.mode = BodyScaleMode::face;
+  auto face = run_eval(clip, o);
+  ASSERT_TRUE(pinhole.ok() && face.ok());
+  const auto& report = (*face)["body_scale"];
+  EXPECT_EQ(report["mode"], "face");
+  EXPECT_EQ(report["reference_size"].get<double>(), 1.0);  // the calibration's, at z = 0
+  EXPECT_EQ(report["face_error"].get<double>(), 0.02);
+  EXPECT_LT(report["mean_error"].get<double>(), 0.05);
+  EXPECT_LT((*face)["mpjpe_mm"].get<double>(), (*pinhole)["mpjpe_mm"].get<double>());
 }
 
 TEST(BenchRun, ComparesDecodersOnTheSameFramesAndCountsAllocations) {

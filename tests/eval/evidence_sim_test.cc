@@ -62,6 +62,22 @@ TEST(ScaleSimulator, GivesTheHeadHandsAndFeetAgainstTheWaist) {
   }
 }
 
+TEST(ScaleSimulator, TheElbowsWhenAsked) {
+  ScaleSimOptions o;
+  o.size_error = 0.001;
+  o.elbows = true;
+  ScaleSimulator sim(BodyKind::full, o, kMmPerPx, kFps);
+  ImageEvidence e;
+  sim.add_frame(test::standing_pose(), e);
+  ASSERT_EQ(e.scale_cue_count, 7);
+  int elbows = 0;
+  for (int i = 0; i < e.scale_cue_count; ++i) {
+    const int j = e.scale_cues[static_cast<std::size_t>(i)].joint;
+    elbows += j == index(Joint::left_elbow) || j == index(Joint::right_elbow);
+  }
+  EXPECT_EQ(elbows, 2);
+}
+
 TEST(ScaleSimulator, WhiteErrorsAverageOutAndDriftDoesNot) {
   ScaleSimOptions white;
   white.size_error = 0.05;

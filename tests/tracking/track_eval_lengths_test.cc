@@ -1,4 +1,5 @@
 // `mocap track-eval --init lengths`: the box's take, the calibration pose filmed before the clip.
+#include <cmath>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -43,6 +44,56 @@ TEST(TrackEval, LengthsInitNeedsTheSimulatedCamera) {
   auto r = eval::run_track_eval(test::cmu_excerpt_bvh(), skin, o);
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().find("simulated camera"), std::string::npos) << r.error();
+}
+
+TEST(TrackEval, APinholeCameraAndTheBoxsFloorScale) {
+  const auto skin = test::shipped_skin_model();
+  eval::TrackEvalOptions o;
+  o.body = BodyKind::full;
+  o.init = eval::InitMode::lengths;
+  o.max_frames = 30;  // short: under qemu every frame is rendered slowly
+  o.pinhole_distance_m = 3;
+  auto pinhole = eval::run_track_eval(test::cmu_excerpt_bvh(), skin, o);
+  o.follow_scale = true;
+  auto floor = eval::run_track_eval(test::cmu_excerpt_bvh(), skin, o);
+  ASSERT_TRUE(pinhole.ok() && floor.ok()) << (pinhole.ok() ? floor.error() : pinhole.error());
+  EXPECT_GT((*pinhole)["camera_distance_m"].get<double>(), 3.0);  // from the nearest approach
+  EXPECT_FALSE(pinhole->contains("body_scale"));
+  ASSERT_TRUE(floor->contains("body_scale"));
+  EXPECT_LT((*floor)["body_scale"]["mean_error"].get<double>(), 0.15);
+  EXPECT_LT((*floor)["mpjpe_mm"].get<double>(), (*pinhole)["mpjpe_mm"].get<double>());
+  // The same tracked frames: the scale only changes what the decoder is given.
+  EXPECT_EQ((*floor)["error_px_mean"], (*pinhole)["error_px_mean"]);
+  // The face's size follows its depth (its error as a scale cue's would be).
+  const auto& head = (*pinhole)["part_sizes"]["head"];
+  EXPECT_GT(head["frames"].get<int>(), 0);
+  EXPECT_LT(std::abs(head["bias"].get<double>()), 0.1);
+  EXPECT_LT(head["sd"].get<double>(), 0.1);
+}
+
+TEST(TrackEval, TheBodyScaleNeedsTheCalibrationPoseAndFollowsTheUpperBodysFace) {
+  const auto skin = test::shipped_skin_model();
+  eval::TrackEvalOptions o;
+  o.body = BodyKind::full;
+  o.follow_scale = true;
+  o.max_frames = 20;
+  auto none = eval::run_track_eval(test::cmu_excerpt_bvh(), skin, o);
+  ASSERT_FALSE(none.ok());
+  EXPECT_NE(none.error().find("--init lengths"), std::string::npos) << none.error();
+  o.init = eval::InitMode::lengths;
+  o.body = BodyKind::upper;
+  o.pinhole_distance_m = 3;
+  auto upper = eval::run_track_eval(test::cmu_excerpt_bvh(), skin, o);
+  ASSERT_TRUE(upper.ok()) << upper.error();
+  EXPECT_EQ((*upper)["body_scale"]["source"], "face");
+  EXPECT_LT((*upper)["body_scale"]["mean_error"].get<double>(), 0.1);
+  o.follow_scale = false;
+  o.drawn = true;
+  o.init = eval::InitMode::none;
+  o.pinhole_distance_m = 3;
+  auto drawn = eval::run_track_eval(test::cmu_excerpt_bvh(), skin, o);
+  ASSERT_FALSE(drawn.ok());
+  EXPECT_NE(drawn.error().find("pinhole"), std::string::npos) << drawn.error();
 }
 
 }  // namespace

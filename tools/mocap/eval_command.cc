@@ -119,15 +119,48 @@ Command add_eval_command(CLI::App& app) {
   eval->add_flag("--perspective", a->perspective,
                  "see the 2D joints through a pinhole camera at --camera-distance (default: the "
                  "protocol's orthographic camera; the decoder still assumes it)");
-  eval->add_flag("--known-scale", a->eo.known_scale,
-                 "with --perspective: undo the body's scale in every frame from its true depth "
-                 "(an idealised tracker that knows its distance)");
+  // The body's scale, undone one way at most.
+  const struct {
+    const char* name;
+    eval::BodyScaleMode mode;
+    const char* help;
+  } scale_flags[] = {
+      {"--known-scale", eval::BodyScaleMode::truth,
+       "with --perspective: undo the body's scale in every frame from its true depth (an "
+       "idealised tracker that knows its distance)"},
+      {"--floor-scale", eval::BodyScaleMode::floor,
+       "with --perspective, full body: undo the body's scale from the standing ankle's row (a "
+       "level camera; the frames wait --scale-window more)"},
+      {"--face-scale", eval::BodyScaleMode::face,
+       "with --perspective: undo the body's scale from the face's size (simulated with "
+       "--face-error; the frames wait --scale-window more)"},
+  };
+  std::vector<CLI::Option*> scale_options;
+  for (const auto& f : scale_flags) {
+    const eval::BodyScaleMode mode = f.mode;
+    CLI::Option* o = eval->add_flag(
+        f.name, [a, mode](std::int64_t) { a->eo.body_scale.mode = mode; }, f.help);
+    for (CLI::Option* other : scale_options) o->excludes(other);
+    scale_options.push_back(o);
+  }
+  eval->add_option("--face-error", eo.body_scale.face_error,
+                   "relative error of the face's size a frame, for --face-scale")
+      ->check(CLI::Range(0.0, 1.0));
+  eval->add_option("--scale-window", eo.body_scale.half_window,
+                   "frames each side whose scale ratios (ankle rows, face sizes) --floor-scale "
+                   "and --face-scale take a quantile of")
+      ->check(CLI::Range(0, 300));
+  eval->add_option("--scale-quantile", eo.body_scale.quantile,
+                   "quantile of those ratios taken (1: the largest, the lowest ankle)")
+      ->check(CLI::Range(0.0, 1.0));
   eval->add_option("--size-error", eo.scale_sim.size_error,
                    "relative error of each simulated part size, for --evidence scale")
       ->check(CLI::Range(0.001, 1.0));
   eval->add_option("--size-drift", eo.scale_sim.size_drift,
                    "relative error of the simulated part sizes that drifts (1 s correlation)")
       ->check(CLI::Range(0.0, 1.0));
+  eval->add_flag("--scale-elbows", eo.scale_sim.elbows,
+                 "--evidence scale gives the elbows' depths too (the forearms' elbow ends)");
   eval->add_option("--scale-weight", eo.decoder.scale_evidence_weight,
                    "weight of the scale cues' cost in the decoder")
       ->check(CLI::Range(0.0, 1e6));

@@ -63,6 +63,13 @@ Command add_track_eval_command(CLI::App& app) {
   cmd->add_option("--skin", a->o.skin_tone, "dancer's skin: light | medium | dark | palette index");
   cmd->add_option("--costume", a->o.costume, "dress colour: magenta, maroon, red, green, blue, ...");
   cmd->add_option("--light", a->o.light_level, "lighting level (1 = normal)")->check(CLI::Range(0.05, 4.0));
+  cmd->add_option("--pinhole", a->o.pinhole_distance_m,
+                  "film through a pinhole camera this many metres from the nearest the dancer "
+                  "comes (default 0: the protocol's orthographic camera)")
+      ->check(CLI::Range(0.0, 100.0));
+  cmd->add_flag("--follow-scale", a->o.follow_scale,
+                "with --init lengths: follow the body's scale from the tracked feet (full body) "
+                "or face (upper body), as the box does");
   cmd->add_option("--skin-model", a->skin_model, "skin model file (default: the shipped one)");
   cmd->add_option("--snapshot", a->o.snapshot_path, "write a PNG of one tracked frame");
   cmd->add_option("--frame", a->o.snapshot_frame, "the frame for --snapshot")->check(CLI::Range(0, 10000000));

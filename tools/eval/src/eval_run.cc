@@ -266,16 +266,12 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
   auto scene = make_scene(model_positions(*clip, *map), clip->frame_time, options.scene);
   if (!scene) return Error{"scene: " + scene.error()};
   if (scene->observed.empty()) return Error{"scene: the clip gives no frames"};
-  if (options.known_scale && !(scene->camera_distance_px > 0))
-    return Error{"the known scale undoes a pinhole camera's: it needs one (--perspective)"};
-  if (options.known_scale) {
-    const double d = scene->camera_distance_px;
-    const Eigen::Vector2f centre(kImageWidth / 2.0f, kImageHeight / 2.0f);
-    for (std::size_t i = 0; i < scene->observed.size(); ++i) {
-      const auto s = static_cast<float>((d - scene->truth[i][index(Joint::waist)].z()) / d);
-      for (Eigen::Vector2f& p : scene->observed[i]) p = centre + (p - centre) * s;
-    }
-  }
+  if (options.body_scale.mode == BodyScaleMode::floor && options.scene.body != BodyKind::full)
+    return Error{"the floor scale follows the feet: it needs the full body"};
+  BodyScaleOptions body_scale = options.body_scale;
+  body_scale.seed += 1000003 * options.scene.seed;  // the face's errors change with the noise's
+  auto body_scale_report = undo_body_scale(*scene, body_scale, options.init != InitMode::none);
+  if (!body_scale_report) return Error{body_scale_report.error()};
 
   const BodyKind body = options.scene.body;
   DecoderConfig config = options.decoder;
@@ -313,6 +309,7 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
                                   {"size_error", options.scale_sim.size_error},
                                   {"size_drift", options.scale_sim.size_drift},
                                   {"drift_seconds", options.scale_sim.drift_seconds},
+                                  {"elbows", options.scale_sim.elbows},
                                   {"weight", config.scale_evidence_weight},
                                   {"cues_per_frame", static_cast<double>(scale.cues()) / frames}};
   }
@@ -348,7 +345,7 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
   if (scene->camera_distance_px > 0) {
     j["perspective_distance_m"] = options.scene.perspective_distance_px * scene->mm_per_px / 1000;
     j["camera_distance_m"] = scene->camera_distance_px * scene->mm_per_px / 1000;
-    j["known_scale"] = options.known_scale;
+    if (!body_scale_report->is_null()) j["body_scale"] = *body_scale_report;
   }
   j["fps"] = scene->fps;
   j["init"] = init_name(init);

@@ -143,6 +143,8 @@ void ScaleSimulator::add_frame(const Joints3& truth, ImageEvidence& e) {
     if (e.add(cue)) ++cues_;
   };
   for (Joint j : {Joint::head, Joint::left_wrist, Joint::right_wrist}) add(j);
+  if (options_.elbows)
+    for (Joint j : {Joint::left_elbow, Joint::right_elbow}) add(j);
   if (body_ == BodyKind::full)
     for (Joint j : {Joint::left_ankle, Joint::right_ankle}) add(j);
 }

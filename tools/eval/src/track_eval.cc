@@ -4,11 +4,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <fstream>
 #include <optional>
 
 #include <opencv2/imgproc.hpp>
 
+#include "mocap/core/body_scale.h"
 #include "mocap/core/bvh.h"
 #include "mocap/core/flip_decoder.h"
 #include "mocap/core/link_lengths.h"
@@ -16,6 +18,7 @@
 #include "mocap/core/skeleton_map.h"
 #include "mocap/core/tracking/tracker.h"
 #include "mocap/eval/metrics.h"
+#include "mocap/eval/part_sizes.h"
 #include "mocap/eval/track_snapshot.h"
 #include "mocap/firmware/calibration.h"
 #include "mocap/sim/pose_source.h"
@@ -79,6 +82,7 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
   SceneOptions so;
   so.body = BodyKind::full;  // the whole dancer is filmed, whatever is tracked
   so.noise_px = 0;
+  so.perspective_distance_px = options.pinhole_distance_m * 1000.0 / kMmPerPx;
   auto scene = make_scene(model_positions(*clip, *map), clip->frame_time, so);
   if (!scene) return Error{"scene: " + scene.error()};
   const BodyKind body = options.body;
@@ -90,6 +94,12 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
   const bool calibrating = options.init == InitMode::lengths;
   if (calibrating && options.drawn)
     return Error{"--init lengths films the calibration pose: it needs the simulated camera"};
+  if (options.pinhole_distance_m > 0 && options.drawn)
+    return Error{"a pinhole camera is the simulated camera's: not with the drawn stand-in"};
+  if (options.follow_scale && !calibrating)
+    return Error{
+        "the body's scale is followed from the calibration pose: it needs --init "
+        "lengths"};
   auto tracker = tracking::Tracker::create(tc, skin);
   if (!tracker) return Error{tracker.error()};
   tracking::SmootherOptions smo;
@@ -131,6 +141,7 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
   frames += lead;
   std::vector<Joints2> window_joints;
   std::vector<ImageEvidence> window_evidence;
+  std::vector<float> window_faces;
   window_joints.reserve(window);
   window_evidence.reserve(window);
   firmware::Calibration calibration;
@@ -147,6 +158,7 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
     co.look.skin = *tone;
     co.look.costume = *dress;
     co.look.light_level = options.light_level;
+    co.pinhole_distance_px = scene->camera_distance_px;
     auto cam = sim::SimulatedCamera::create(co, filmed);
     if (!cam) return Error{"camera: " + cam.error()};
     camera.emplace(std::move(*cam));
@@ -160,6 +172,8 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
   }
   sim::FrameTruth truth_frame = camera ? camera->allocate_truth() : sim::FrameTruth{};
   std::vector<Joints3> truth3(frames);
+  std::vector<Joints2> truth2(frames);  // what the camera shows (a pinhole camera's differs)
+  PartSizeRecorder part_sizes;
   if (auto s = (*tracker)->learn_background(view_of(background)); !s) return Error{s.error()};
 
   std::vector<std::vector<double>> err_raw(kJointCount), err_smooth(kJointCount);
@@ -168,14 +182,49 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
   double track_us = 0;
   MetricsAccumulator metrics(body, scene->mm_per_px), metrics_ev(body, scene->mm_per_px);
   std::vector<tracking::TrackedFrame> raw(frames);
+  // A pinhole camera shows the calibration pose at the scale of its own distance, and the
+  // decoder's lengths (and the box's metres per pixel) come from there: its poses are scored
+  // after taking that scale off, as the box's metric take would be. 1 otherwise.
+  const auto calibration_scale = [&] {
+    const double d = scene->camera_distance_px;
+    if (!calibrating || !(d > 0)) return 1.0;
+    return d / (d - truth3[0][static_cast<std::size_t>(index(Joint::waist))].z());
+  };
   const auto add_pose = [&](MetricsAccumulator& m, const PoseEstimate& pose) {
-    if (static_cast<std::size_t>(pose.frame) >= lead)
-      m.add(truth3[static_cast<std::size_t>(pose.frame)], pose.joints);
+    if (static_cast<std::size_t>(pose.frame) < lead) return;
+    Joints3 joints = pose.joints;
+    const auto s = static_cast<float>(calibration_scale());
+    for (Eigen::Vector3f& p : joints) p /= s;
+    m.add(truth3[static_cast<std::size_t>(pose.frame)], joints);
   };
   const auto decode = [&](const Joints2& joints, const ImageEvidence& evidence) {
     PoseEstimate pose;
     if (decoder.push(joints, nullptr, pose)) add_pose(metrics, pose);
     if (decoder_ev.push(joints, &evidence, pose)) add_pose(metrics_ev, pose);
+  };
+  // As the box's TakePipeline: with the body scale the frames wait for their scale.
+  std::optional<BodyScale> follower;
+  const Eigen::Vector2f principal_point(static_cast<float>(tc.width) / 2,
+                                        static_cast<float>(tc.height) / 2);
+  struct Waiting {
+    Joints2 joints;
+    ImageEvidence evidence;
+  };
+  std::deque<Waiting> waiting;
+  std::vector<float> body_scales;
+  const auto release = [&](float scale) {
+    auto& [joints, evidence] = waiting.front();
+    BodyScale::unscale(joints, scale, principal_point);
+    body_scales.push_back(scale);
+    decode(joints, evidence);
+    waiting.pop_front();
+  };
+  const auto to_decoders = [&](const Joints2& joints, const ImageEvidence& evidence,
+                               float face_size) {
+    if (!follower) return decode(joints, evidence);
+    waiting.push_back({joints, evidence});
+    float scale = 1;
+    if (follower->push(joints, face_size, scale)) release(scale);
   };
   const auto score_smoothed = [&](const tracking::TrackedFrame& s) {
     const auto i = static_cast<std::size_t>(s.frame);
@@ -183,20 +232,36 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
     if (i >= lead)
       for (int k = 0; k < joint_count(body); ++k)
         err_smooth[static_cast<std::size_t>(k)].push_back(
-            (s.joints.joints[static_cast<std::size_t>(k)] -
-             image_of(truth3[i][static_cast<std::size_t>(k)]))
+            (s.joints.joints[static_cast<std::size_t>(k)] - truth2[i][static_cast<std::size_t>(k)])
                 .norm());
-    if (!calibrating || i >= window) return decode(s.joints.joints, s.evidence);
+    if (!calibrating || i >= window) return to_decoders(s.joints.joints, s.evidence, s.face_size);
     // As the box: the window's frames wait for the calibration, then go to the decoders.
     window_joints.push_back(s.joints.joints);
     window_evidence.push_back(s.evidence);
+    window_faces.push_back(s.face_size);
     if (window_joints.size() < window) return;
     calibration = firmware::calibrate(window_joints, body, kSubjectHeightM);
     if (calibration.calibrated) {
       decoder.set_known_lengths(calibration.lengths);
       decoder_ev.set_known_lengths(calibration.lengths);
     }
-    for (std::size_t f = 0; f < window; ++f) decode(window_joints[f], window_evidence[f]);
+    if (options.follow_scale && calibration.calibrated) {
+      // As TakePipeline: the floor's row, or the face's median size from the first held frame.
+      BodyScaleConfig c;
+      c.source = body == BodyKind::full ? ScaleSource::floor : ScaleSource::face;
+      c.principal_point = principal_point;
+      const auto first =
+          std::min(static_cast<std::size_t>(std::max(calibration.first_pose_frame, 0)), window);
+      std::vector<float> scratch(window);
+      c.reference =
+          c.source == ScaleSource::floor
+              ? calibration.floor_row
+              : face_reference_size(
+                    std::span<const float>(window_faces).subspan(first, window - first), scratch);
+      if (validate(c).ok()) follower.emplace(c);
+    }
+    for (std::size_t f = 0; f < window; ++f)
+      to_decoders(window_joints[f], window_evidence[f], window_faces[f]);
   };
   tracking::TrackedFrame smooth;
   std::ofstream trace;
@@ -215,23 +280,24 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
       }
       if (auto s = camera->capture(bgr, truth_frame); !s) return Error{"camera: " + s.error()};
       truth3[i] = truth_frame.joints3;
+      truth2[i] = truth_frame.joints2;
     } else {
       draw_frame(bgr, background, scene->truth[i], options.look, static_cast<int>(i));
       truth3[i] = scene->truth[i];
+      for (int k = 0; k < kJointCount; ++k)
+        truth2[i][static_cast<std::size_t>(k)] = image_of(truth3[i][static_cast<std::size_t>(k)]);
     }
     const tracking::ImageView view = view_of(bgr);
     const auto t0 = std::chrono::steady_clock::now();
     if (auto s = (*tracker)->track(view, raw[i]); !s) return Error{s.error()};
+    part_sizes.add((*tracker)->parts());
     if (i >= lead)
       track_us +=
           std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
     if (i == 0 && options.init == InitMode::truth) {
       decoder.set_initial_pose(truth3[0]);
       decoder_ev.set_initial_pose(truth3[0]);
-      Joints2 truth2;
-      for (int k = 0; k < kJointCount; ++k)
-        truth2[static_cast<std::size_t>(k)] = image_of(truth3[0][static_cast<std::size_t>(k)]);
-      (*tracker)->calibrate(truth2);
+      (*tracker)->calibrate(truth2[0]);
     }
     if (!options.snapshot_path.empty() && static_cast<int>(i) == options.snapshot_frame)
       if (auto s = write_track_snapshot(options.snapshot_path, bgr, **tracker, raw[i]); !s)
@@ -240,7 +306,8 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
     if (i >= lead) found += r.all_parts_found;
     for (int k = 0; i >= lead && k < joint_count(body); ++k) {
       err_raw[static_cast<std::size_t>(k)].push_back(
-          (r.joints.joints[static_cast<std::size_t>(k)] - image_of(truth3[i][static_cast<std::size_t>(k)])).norm());
+          (r.joints.joints[static_cast<std::size_t>(k)] - truth2[i][static_cast<std::size_t>(k)])
+              .norm());
       predicted_joint_frames += r.joints.flags[static_cast<std::size_t>(k)] != tracking::JointFlag::seen;
     }
     for (int c = 0; i >= lead && c < r.evidence.cue_count; ++c) {
@@ -263,6 +330,7 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
     if (smoother.push(r, smooth)) score_smoothed(smooth);
   }
   while (smoother.flush(smooth)) score_smoothed(smooth);
+  for (float scale = 1; follower && follower->flush(scale);) release(scale);
   PoseEstimate pose;
   while (decoder.flush(pose)) add_pose(metrics, pose);
   while (decoder_ev.flush(pose)) add_pose(metrics_ev, pose);
@@ -293,6 +361,29 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
       c["link_lengths_px"][link_name(l)] = {{"calibrated", calibration.lengths.px[l]},
                                             {"true", truth.px[l]}};
     j["calibration"] = c;
+  }
+  if (scene->camera_distance_px > 0) {
+    j["camera_distance_m"] = scene->camera_distance_px * scene->mm_per_px / 1000;
+    if (calibrating)
+      j["part_sizes"] = part_sizes.report(truth3, window, lead, scene->camera_distance_px);
+  }
+  if (follower) {
+    // The body's scale against the truth's at the waist (1 for the orthographic camera), over
+    // the clip's frames.
+    std::vector<double> error;
+    const double d = scene->camera_distance_px;
+    for (std::size_t f = lead; f < body_scales.size() && f < truth3.size(); ++f) {
+      const double truth =
+          d > 0 ? d / (d - truth3[f][static_cast<std::size_t>(index(Joint::waist))].z()) /
+                      calibration_scale()
+                : 1.0;
+      error.push_back(std::abs(body_scales[f] / truth - 1));
+    }
+    j["body_scale"] = {
+        {"source", follower->config().source == ScaleSource::floor ? "floor" : "face"},
+        {"reference", follower->config().reference},
+        {"mean_error", mean(error)},
+        {"p95_error", percentile(error, 0.95)}};
   }
   j["found_fraction"] = static_cast<double>(found) / static_cast<double>(std::max<std::size_t>(frames, 1));
   j["not_seen_joint_share"] = static_cast<double>(predicted_joint_frames) /

@@ -14,6 +14,7 @@
 #include "mocap/core/flip_decoder.h"
 #include "mocap/core/result.h"
 #include "mocap/core/scene.h"
+#include "mocap/eval/body_scale_undo.h"
 #include "mocap/eval/evidence_sim.h"
 
 namespace mocap::eval {
@@ -39,11 +40,9 @@ struct EvalOptions {
   // from the first frame; what decoding an uncalibrated take again at its end would give (the
   // box does not). Ignored with the other inits.
   bool second_pass = false;
-  // With a pinhole camera (SceneOptions::perspective_distance_px): each frame's 2D scaled about
-  // the image centre by (D - z_waist) / D with the true waist depth, as if the tracker knew the
-  // body's distance exactly (from the belt's size, say): what following the body's scale would
-  // buy at best. The box does not.
-  bool known_scale = false;
+  // With a pinhole camera (SceneOptions::perspective_distance_px): the body's scale undone in
+  // each frame's 2D, from its true depth or from its feet (body_scale_undo.h).
+  BodyScaleOptions body_scale{};
   // Simulated image evidence pushed with every frame (evidence_sim.h): an idealised tracker.
   EvidenceMode evidence = EvidenceMode::none;
   EvidenceSimOptions evidence_sim{};

@@ -59,11 +59,15 @@ struct ScaleSimOptions {
   // the white error it does not average out over the frames of a wrong run.
   double size_drift = 0.0;
   double drift_seconds = 1.0;
+  // The elbows too (the forearm's width at its elbow end against the belt's): what a tracker
+  // that measured the forearms as well would add.
+  bool elbows = false;
   std::uint64_t seed = 11;
 };
 
 // Scale cues under weak perspective (`mocap eval --evidence scale`): per frame, the head, the
-// hands (wrist joints) and, for the full body, the feet (ankle joints), each against the belt
+// hands (wrist joints), optionally the elbows and, for the full body, the feet (ankle joints),
+// each against the belt
 // (the waist joint). The part's size ratio is drawn around its true D / (D - z) ratio to the
 // belt's, with `size_error` and `size_drift`, and turned back into a depth as a tracker would,
 // knowing only D: dz = D (1 - 1 / ratio), sigma = D times the two errors' combined std. dev.

@@ -38,6 +38,12 @@ struct TrackEvalOptions {
   std::string snapshot_path;  // PNG of one tracked frame (blobs, ellipses, stick figure)
   int snapshot_frame = 0;
   std::string trace_path;     // CSV per frame: part states and raw joint errors (diagnosis)
+  // The simulated camera: 0 for the protocol's orthographic one, else a pinhole camera this far
+  // from the nearest the body comes (as `mocap eval --perspective`).
+  double pinhole_distance_m = 0;
+  // With --init lengths: follow the body's scale from the tracked feet (full body) or face (upper
+  // body), as the box does (firmware TakePipeline, core BodyScale).
+  bool follow_scale = false;
   // Pose costs (priors) added to both decoders; not owned, must outlive the run.
   std::vector<const UnaryCost*> unary_costs;
 };
