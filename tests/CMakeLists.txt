@@ -89,6 +89,10 @@ add_test(NAME mocap_cli.skin_eval_bad_model_fails COMMAND mocap skin-eval --csv 
 set_tests_properties(mocap_cli.skin_eval_bad_model_fails PROPERTIES PASS_REGULAR_EXPRESSION "not a mocap skin model")
 add_test(NAME mocap_cli.track_eval_on_fixture COMMAND mocap track-eval --bvh ${MOCAP_FIXTURES_DIR}/cmu_05_02_excerpt.bvh --frames 20 --json)
 set_tests_properties(mocap_cli.track_eval_on_fixture PROPERTIES PASS_REGULAR_EXPRESSION "\"error_px_mean\"")
+# A folder that is not a take (the happy path: tests/firmware/take_redecode_test.cc).
+add_test(NAME mocap_cli.redecode_not_a_take_fails COMMAND mocap redecode ${MOCAP_FIXTURES_DIR})
+set_tests_properties(mocap_cli.redecode_not_a_take_fails PROPERTIES PASS_REGULAR_EXPRESSION
+                     "take.json: cannot read \\(not a take folder\\?\\)")
 
 # The box: devices (sim backends, failure paths of the real ones) and firmware (config, states,
 # LEDs, takes end to end on the sim platform, running the mocapbox binary).

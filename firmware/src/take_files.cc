@@ -64,33 +64,33 @@ std::size_t format_joints3d_row(std::span<char> buf, std::int64_t frame, double 
   return append(buf, used, "%s", "\n") ? used : 0;
 }
 
-Status Joints3CsvReader::open(const std::string& path, BodyKind body) {
+Status JointsCsvReader::open_csv(const std::string& path, BodyKind body, const std::string& header,
+                                 int axes) {
   path_ = path;
   body_ = body;
+  axes_ = axes;
   line_number_ = 1;
   error_.clear();
   in_.open(path, std::ios::binary);
   if (!in_) return Error{path + ": cannot read"};
-  std::string header;
-  const std::string expected = joints3d_header(body);
-  if (!std::getline(in_, header) || header + "\n" != expected)
+  std::string line;
+  if (!std::getline(in_, line) || line + "\n" != header)
     return Error{path + ": the header does not name the " + std::string(body_name(body)) +
                  " body's joints"};
   return Ok{};
 }
 
-bool Joints3CsvReader::next(Joints3Row& row) {
+bool JointsCsvReader::next_values() {
   if (!std::getline(in_, line_) || in_.eof()) return false;  // the end, or a torn last line
   ++line_number_;
-  const int values = 4 * joint_count(body_);
-  row = Joints3Row{};
+  const int values = (axes_ + 1) * joint_count(body_);
   const char* s = line_.c_str();
   char* next = nullptr;
-  row.frame = std::strtoll(s, &next, 10);
+  frame_ = std::strtoll(s, &next, 10);
   bool ok = next != s && *next == ',';
   if (ok) {
     s = next + 1;
-    row.t = std::strtod(s, &next);
+    t_ = std::strtod(s, &next);
     ok = next != s;
   }
   for (int v = 0; ok && v < values; ++v) {
@@ -99,12 +99,8 @@ bool Joints3CsvReader::next(Joints3Row& row) {
       break;
     }
     s = next + 1;
-    const double x = std::strtod(s, &next);
-    if (next == s) {
-      ok = false;
-      break;
-    }
-    if (v % 4 < 3) row.joints[static_cast<std::size_t>(v / 4)][v % 4] = static_cast<float>(x);
+    values_[static_cast<std::size_t>(v)] = std::strtod(s, &next);
+    ok = next != s;
   }
   if (!ok || *next != '\0') {
     error_ = path_ + ": line " + std::to_string(line_number_) + ": expected " +
@@ -114,14 +110,61 @@ bool Joints3CsvReader::next(Joints3Row& row) {
   return true;
 }
 
-Result<std::vector<Joints3Row>> read_joints3d_csv(const std::string& path, BodyKind body) {
-  Joints3CsvReader reader;
+Status Joints3CsvReader::open(const std::string& path, BodyKind body) {
+  return open_csv(path, body, joints3d_header(body), 3);
+}
+
+bool Joints3CsvReader::next(Joints3Row& row) {
+  if (!next_values()) return false;
+  row.frame = frame_;
+  row.t = t_;
+  row.joints.fill(Eigen::Vector3f::Zero());
+  for (int j = 0; j < joint_count(body_); ++j)
+    for (int a = 0; a < 3; ++a)
+      row.joints[static_cast<std::size_t>(j)][a] =
+          static_cast<float>(values_[static_cast<std::size_t>(4 * j + a)]);
+  return true;
+}
+
+Status Joints2CsvReader::open(const std::string& path, BodyKind body) {
+  return open_csv(path, body, joints2d_header(body), 2);
+}
+
+bool Joints2CsvReader::next(Joints2Row& row) {
+  if (!next_values()) return false;
+  row.frame = frame_;
+  row.t = t_;
+  row.joints.fill(Eigen::Vector2f::Zero());
+  row.confidence.fill(0.0f);
+  for (int j = 0; j < joint_count(body_); ++j) {
+    const auto at = [&](int v) {
+      return static_cast<float>(values_[static_cast<std::size_t>(3 * j + v)]);
+    };
+    row.joints[static_cast<std::size_t>(j)] = {at(0), at(1)};
+    row.confidence[static_cast<std::size_t>(j)] = at(2);
+  }
+  return true;
+}
+
+namespace {
+template <typename Reader, typename Row>
+Result<std::vector<Row>> read_all(const std::string& path, BodyKind body) {
+  Reader reader;
   if (auto s = reader.open(path, body); !s) return Error{s.error()};
-  std::vector<Joints3Row> rows;
-  Joints3Row row;
+  std::vector<Row> rows;
+  Row row;
   while (reader.next(row)) rows.push_back(row);
   if (!reader.error().empty()) return Error{reader.error()};
   return rows;
+}
+}  // namespace
+
+Result<std::vector<Joints3Row>> read_joints3d_csv(const std::string& path, BodyKind body) {
+  return read_all<Joints3CsvReader, Joints3Row>(path, body);
+}
+
+Result<std::vector<Joints2Row>> read_joints2d_csv(const std::string& path, BodyKind body) {
+  return read_all<Joints2CsvReader, Joints2Row>(path, body);
 }
 
 std::int64_t count_complete_rows(const std::string& path) {

@@ -66,6 +66,12 @@ float TakePipeline::face_reference() {
                              scratch_);
 }
 
+void TakePipeline::begin_take(const LinkLengths& known) {
+  begin_take();
+  decided_ = true;  // no calibration window: the lengths are known
+  decoder_->set_known_lengths(known);
+}
+
 const LinkLengths& TakePipeline::lengths() const { return decoder_->lengths(); }
 
 void TakePipeline::emit(const PoseEstimate& e, std::span<Pose3Row> out, int& n) {

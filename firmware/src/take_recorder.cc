@@ -26,8 +26,6 @@ nlohmann::json take_start_doc(const BoxConfig& config, const TakeInfo& info) {
   };
 }
 
-namespace {
-
 PipelineOptions pipeline_options(const BoxConfig& c, std::vector<const UnaryCost*> unary_costs) {
   PipelineOptions o;
   o.body = c.body;
@@ -46,8 +44,6 @@ PipelineOptions pipeline_options(const BoxConfig& c, std::vector<const UnaryCost
   o.unary_costs = std::move(unary_costs);
   return o;
 }
-
-}  // namespace
 
 TakeRecorder::TakeRecorder(const BoxConfig& config, std::vector<const UnaryCost*> unary_costs,
                            int source_delay, TakeWriter& writer)

@@ -34,6 +34,36 @@ TEST(TakeFiles, RowsReadBackAndATornLastLineIsSkipped) {
   EXPECT_EQ(count_complete_rows((dir / "joints3d.csv").string()), 3);
 }
 
+TEST(TakeFiles, Joints2dRowsReadBackWithTheirConfidence) {
+  const auto dir = testing::scratch_dir();
+  std::string text = joints2d_header(BodyKind::upper);
+  std::array<char, 4096> buf{};
+  std::array<float, kJointCount> confidence{};
+  confidence.fill(0.5f);
+  confidence[index(Joint::waist)] = 0.25f;
+  for (int f = 0; f < 2; ++f) {
+    Joints2 px{};
+    for (int j = 0; j < kJointCount; ++j)
+      px[static_cast<std::size_t>(j)] = {10.0f * static_cast<float>(j),
+                                         300.0f + static_cast<float>(f)};
+    const std::size_t n = format_joints2d_row(buf, f, f / 30.0, px, confidence, BodyKind::upper);
+    ASSERT_GT(n, 0u);
+    text.append(buf.data(), n);
+  }
+  text += "2,0.0667,1.5";  // torn
+  testing::write_text(dir / "joints2d.csv", text);
+  auto rows = read_joints2d_csv((dir / "joints2d.csv").string(), BodyKind::upper);
+  ASSERT_TRUE(rows.ok()) << rows.error();
+  ASSERT_EQ(rows->size(), 2u);
+  EXPECT_EQ((*rows)[1].frame, 1);
+  EXPECT_FLOAT_EQ((*rows)[1].joints[index(Joint::waist)].x(), 80.0f);
+  EXPECT_FLOAT_EQ((*rows)[1].joints[index(Joint::waist)].y(), 301.0f);
+  EXPECT_FLOAT_EQ((*rows)[1].confidence[index(Joint::waist)], 0.25f);
+  EXPECT_FLOAT_EQ((*rows)[0].confidence[index(Joint::head)], 0.5f);
+  // A 3D file is not a 2D one.
+  EXPECT_FALSE(read_joints2d_csv((dir / "joints2d.csv").string(), BodyKind::full).ok());
+}
+
 TEST(TakeFiles, ABadCompleteRowIsAnErrorNamingItsLine) {
   const auto dir = testing::scratch_dir();
   testing::write_text(dir / "j.csv", joints3d_header(BodyKind::upper) + "0,0.0,1,2\n");

@@ -21,5 +21,6 @@ Command add_prior_train_command(CLI::App& app);
 Command add_prior_score_command(CLI::App& app);
 Command add_render_command(CLI::App& app);
 Command add_process_command(CLI::App& app);
+Command add_redecode_command(CLI::App& app);
 
 }  // namespace mocap::cli

@@ -10,6 +10,7 @@
 // Rows are streamed and flushed at least once a second.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <fstream>
@@ -48,27 +49,53 @@ struct Joints3Row {
   double t = 0;
   Joints3 joints{};
 };
+struct Joints2Row {
+  std::int64_t frame = 0;
+  double t = 0;
+  Joints2 joints{};
+  std::array<float, kJointCount> confidence{};
+};
 
-// Reads joints3d.csv one row at a time (constant memory, for hour-long takes).
-class Joints3CsvReader {
+// Reads a take's joints CSV one row at a time (constant memory, for hour-long takes).
+class JointsCsvReader {
  public:
-  // Errors: missing file, a header that does not name the body's joints.
-  Status open(const std::string& path, BodyKind body);
-  // The next complete row; false at the end, at a torn last line (a power cut leaves one), or at
-  // a bad row (error() then names its line).
-  bool next(Joints3Row& row);
   const std::string& error() const { return error_; }
+
+ protected:
+  // Errors: missing file, a header other than `header`.
+  Status open_csv(const std::string& path, BodyKind body, const std::string& header, int axes);
+  // The next complete row into frame_, t_ and values_ (per joint its axes, then c); false at the
+  // end, at a torn last line (a power cut leaves one), or at a bad row (error() names its line).
+  bool next_values();
+
+  std::int64_t frame_ = 0;
+  double t_ = 0;
+  std::array<double, 4 * kJointCount> values_{};
+  BodyKind body_ = BodyKind::full;
+  int axes_ = 3;
 
  private:
   std::ifstream in_;
   std::string path_, line_, error_;
-  BodyKind body_ = BodyKind::full;
   int line_number_ = 1;
+};
+
+class Joints3CsvReader : public JointsCsvReader {
+ public:
+  Status open(const std::string& path, BodyKind body);
+  bool next(Joints3Row& row);
+};
+
+class Joints2CsvReader : public JointsCsvReader {
+ public:
+  Status open(const std::string& path, BodyKind body);
+  bool next(Joints2Row& row);
 };
 
 // The complete rows of a joints3d.csv (a torn last line, as a power cut leaves it, is skipped).
 // Errors: missing file, wrong header, a bad complete row (its line number named).
 Result<std::vector<Joints3Row>> read_joints3d_csv(const std::string& path, BodyKind body);
+Result<std::vector<Joints2Row>> read_joints2d_csv(const std::string& path, BodyKind body);
 // Complete data rows of a CSV file (lines ending in a newline, after the header); 0 if missing.
 std::int64_t count_complete_rows(const std::string& path);
 

@@ -54,6 +54,9 @@ class TakePipeline {
 
   // Starts a take: a fresh decoder (allocates, once per take).
   void begin_take();
+  // Starts a take whose link lengths are known without a calibration pose: a second pass over a
+  // recorded take's 2D joints, given the first pass's final lengths (firmware/take_redecode.h).
+  void begin_take(const LinkLengths& known);
   // The take's next frame (frame 0 first). Writes the frames that became final into `out` and
   // returns how many; `out` must hold max_rows_per_push(). Allocates nothing.
   int push(const TrackedFrame& frame, std::span<Pose3Row> out);

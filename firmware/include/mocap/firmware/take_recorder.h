@@ -29,6 +29,9 @@ struct TakeInfo {
   std::string pose_prior;
 };
 nlohmann::json take_start_doc(const BoxConfig& config, const TakeInfo& info);
+// The take pipeline's options from the box's config.
+PipelineOptions pipeline_options(const BoxConfig& config,
+                                 std::vector<const UnaryCost*> unary_costs);
 
 class TakeRecorder {
  public:

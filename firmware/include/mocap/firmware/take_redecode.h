@@ -1,0 +1,41 @@
+// A second pass over a closed take that had no calibration pose (or whose calibration failed):
+// its 2D joints decoded again from frame 0 with the link lengths the first pass ended with.
+// Online, the first frames are decoded with lengths still growing toward the true ones; on the
+// held-out clips knowing them from the start raises flip accuracy from 0.772 to 0.799 (upper
+// body) and from 0.780 to 0.818 (full body) (`mocap eval --init none --second-pass`;
+// docs/ACCURACY.md). Runs on a host (`mocap redecode`), after the take is copied off the box.
+//
+// The take's joints3d.csv, take.bvh and take.json are rewritten, each through a temporary file
+// and a rename, in that order; take.json gains "second_pass". A run cut short leaves every file
+// whole, and running it again finishes the job (the passes give the same result every time).
+// The image evidence the box's tracker gave the first pass is not on disk, so the second pass
+// decodes without it (docs/TRACKING.md: end to end it has not yet raised flip accuracy).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "mocap/core/body_model.h"
+#include "mocap/core/frame_geometry.h"
+#include "mocap/core/result.h"
+
+namespace mocap::firmware {
+
+struct RedecodeOptions {
+  // The learned pose prior; "" = the one the take's config names (data_file_path).
+  std::string prior;
+};
+
+struct RedecodeReport {
+  BodyKind body = BodyKind::full;
+  std::int64_t frames = 0;
+  LinkLengths lengths{};  // the first pass's final lengths, px: known in the second
+};
+
+// Errors (nothing is then changed): take.json missing, unreadable or not marked complete (the
+// box closes a take after a power cut when it next starts); a calibrated take (its lengths were
+// known from the first frame already); joints2d.csv missing or with a bad row; the prior; the
+// disk refusing a file.
+Result<RedecodeReport> redecode_take(const std::string& dir, const RedecodeOptions& options);
+
+}  // namespace mocap::firmware
