@@ -42,8 +42,11 @@ TEST(ProcessCommand, TracksARenderedVideoIntoATakeWithEveryFrame) {
                               hall.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   r = run_mocap(dir, "process " + video.string() + " --out " + (dir / "takes").string() +
-                         " --background " + hall.string() + " --truth " + truth.string());
+                         " --background " + hall.string() + " --truth " + truth.string() +
+                         " --second-pass");
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("the take is calibrated: no second pass needed"), std::string::npos)
+      << r.err;
   const auto t = takes(dir);
   ASSERT_EQ(t.size(), 1u);
   EXPECT_EQ(r.out, t[0].string() + "\n");
@@ -60,10 +63,34 @@ TEST(ProcessCommand, TracksARenderedVideoIntoATakeWithEveryFrame) {
   EXPECT_EQ(lines(t[0] / "joints2d.csv"), 61u);  // a header and one row per frame
   EXPECT_EQ(lines(t[0] / "joints3d.csv"), 61u);
   EXPECT_TRUE(j["calibration"]["calibrated"].get<bool>()) << j["calibration"].dump();
+  EXPECT_FALSE(j.contains("second_pass"));
   // Row N against the video's frame N (all 15 joints; knees are interpolated, so not tiny).
   const json e = json::parse(read_text(t[0] / "truth_eval.json"));
   EXPECT_EQ(e["frames"], 60);
   EXPECT_LT(e["error_px_mean"].get<double>(), 8.0) << e.dump();
+}
+
+// Without the calibration pose, --second-pass decodes the take again (firmware/take_redecode.h).
+TEST(ProcessCommand, ASecondPassForAVideoWithoutTheCalibrationPose) {
+  const auto dir = scratch_dir();
+  const auto video = dir / "clip.avi", hall = dir / "hall.png";
+  auto r = run_mocap(dir, "render --bvh " + std::string(MOCAP_FIXTURES_DIR) +
+                              "/cmu_05_02.bvh --body full --frames 40 --out " + video.string() +
+                              " --empty-hall " + hall.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = run_mocap(dir, "process " + video.string() + " --out " + (dir / "takes").string() +
+                         " --background " + hall.string() + " --no-video --second-pass");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("second pass: 40 frames decoded again"), std::string::npos) << r.err;
+  const auto t = takes(dir);
+  ASSERT_EQ(t.size(), 1u);
+  const json j = take_json(t[0]);
+  EXPECT_FALSE(j["calibration"]["calibrated"].get<bool>());
+  ASSERT_TRUE(j.contains("second_pass")) << j.dump();
+  EXPECT_EQ(j["second_pass"]["frames_3d"], 40);
+  EXPECT_EQ(j["frames_3d"], 40);
+  EXPECT_TRUE(j["complete"].get<bool>());
+  EXPECT_EQ(lines(t[0] / "joints3d.csv"), 41u);
 }
 
 TEST(ProcessCommand, AMissingVideoIsAClearError) {

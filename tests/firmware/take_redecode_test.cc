@@ -101,15 +101,15 @@ TEST(TakeRedecode, RefusesAnOpenOrDamagedTakeAndChangesNothing) {
   const auto dir = testing::scratch_dir();
   const auto take = record_take(dir, false);
   const std::string joints3d = read_text(take / kJoints3dCsv);
-  const std::string json = read_text(take / kTakeJson);
+  const std::string take_text = read_text(take / kTakeJson);
 
-  nlohmann::json open = testing::take_json(take);
-  open["complete"] = false;
-  testing::write_text(take / kTakeJson, open.dump());
+  nlohmann::json unclosed = testing::take_json(take);
+  unclosed["complete"] = false;
+  testing::write_text(take / kTakeJson, unclosed.dump());
   auto r = redecode_take(take.string(), {});
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().find("not closed"), std::string::npos) << r.error();
-  testing::write_text(take / kTakeJson, json);
+  testing::write_text(take / kTakeJson, take_text);
 
   // A complete row cut short in the middle of the file.
   std::string joints2d = read_text(take / kJoints2dCsv);
@@ -127,7 +127,7 @@ TEST(TakeRedecode, RefusesAnOpenOrDamagedTakeAndChangesNothing) {
 
   EXPECT_FALSE(redecode_take((dir / "no-such-take").string(), {}).ok());
   EXPECT_EQ(read_text(take / kJoints3dCsv), joints3d);
-  EXPECT_EQ(read_text(take / kTakeJson), json);
+  EXPECT_EQ(read_text(take / kTakeJson), take_text);
 }
 
 }  // namespace

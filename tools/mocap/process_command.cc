@@ -24,6 +24,7 @@
 #include "mocap/firmware/take_files.h"
 #include "mocap/firmware/take_naming.h"
 #include "mocap/firmware/take_recorder.h"
+#include "mocap/firmware/take_redecode.h"
 #include "mocap/firmware/tracker_joints_source.h"
 #include "mocap/platform/clock.h"
 #include "mocap/platform/video_file_camera.h"
@@ -38,7 +39,7 @@ namespace {
 
 struct ProcessArgs {
   std::string video, out, truth, config, background;
-  bool no_video = false;
+  bool no_video = false, second_pass = false;
 };
 
 void progress(long done, long total) {
@@ -177,6 +178,14 @@ int run_process(const ProcessArgs& a) {
                  a.truth.c_str(), (*score)["error_px_mean"].get<double>(),
                  (*score)["error_px_p95"].get<double>(), (*score)["frames"].get<long>());
   }
+  if (a.second_pass && recorder.calibration().calibrated) {
+    std::fprintf(stderr, "mocap process: the take is calibrated: no second pass needed\n");
+  } else if (a.second_pass) {
+    auto r = firmware::redecode_take(dir, {(*models)->prior_path});
+    if (!r) return fail(r.error() + " (the first pass is in " + dir + ")");
+    std::fprintf(stderr, "mocap process: second pass: %ld frames decoded again\n",
+                 static_cast<long>(r->frames));
+  }
   std::printf("%s\n", dir.c_str());
   return 0;
 }
@@ -199,6 +208,9 @@ Command add_process_command(CLI::App& app) {
   process->add_option("--config", a->config,
                       "Box config file (body, decoder, calibration, take options)");
   process->add_flag("--no-video", a->no_video, "Do not write the review video");
+  process->add_flag("--second-pass", a->second_pass,
+                    "If the video does not start with the calibration pose: decode the take again "
+                    "with the link lengths known from frame 0 (as `mocap redecode`)");
   return {process, [a] { return run_process(*a); }};
 }
 
