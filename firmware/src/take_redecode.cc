@@ -64,9 +64,7 @@ Status write_joints3d(const std::string& dir, BodyKind body, const std::vector<J
   return out.commit();
 }
 
-}  // namespace
-
-Result<RedecodeReport> redecode_take(const std::string& dir, const RedecodeOptions& options) {
+Result<RedecodeReport> redecode(const std::string& dir, const RedecodeOptions& options) {
   auto doc = read_take_json(dir);
   if (!doc) return Error{doc.error()};
   const std::string where = dir + "/" + kTakeJson;
@@ -113,6 +111,17 @@ Result<RedecodeReport> redecode_take(const std::string& dir, const RedecodeOptio
                            {"pose_prior", (*models)->prior_path}};
   if (auto s = finalize_take(dir, std::move(*doc), nullptr); !s) return Error{s.error()};
   return report;
+}
+
+}  // namespace
+
+Result<RedecodeReport> redecode_take(const std::string& dir, const RedecodeOptions& options) {
+  // take.json comes from disk: a field of the wrong type is an error, not a crash.
+  try {
+    return redecode(dir, options);
+  } catch (const nlohmann::json::exception& e) {
+    return Error{dir + "/" + kTakeJson + ": " + e.what()};
+  }
 }
 
 }  // namespace mocap::firmware

@@ -109,6 +109,13 @@ TEST(TakeRedecode, RefusesAnOpenOrDamagedTakeAndChangesNothing) {
   auto r = redecode_take(take.string(), {});
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().find("not closed"), std::string::npos) << r.error();
+  nlohmann::json wrong_type = nlohmann::json::parse(take_text);
+  wrong_type["calibration"]["calibrated"] = "no";
+  testing::write_text(take / kTakeJson, wrong_type.dump());
+  r = redecode_take(take.string(), {});
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("take.json: [json.exception.type_error"), std::string::npos)
+      << r.error();
   testing::write_text(take / kTakeJson, take_text);
 
   // A complete row cut short in the middle of the file.
