@@ -1,4 +1,5 @@
-// `mocap track-eval --init lengths`: the box's take, the calibration pose filmed before the clip.
+// `mocap track-eval --init lengths`: the box's take, the calibration pose filmed before the clip;
+// and --second-pass, for a take without it.
 #include <cmath>
 #include <string>
 
@@ -34,6 +35,28 @@ TEST(TrackEval, LengthsInitCalibratesOnThePoseAndScoresTheClipOnly) {
                 0.05f * e["true"].get<float>())
         << link_name(l);
   }
+}
+
+// --second-pass (`mocap redecode`'s, end to end): the clip's frames decoded again with the first
+// pass's final lengths, a take without the calibration pose only.
+TEST(TrackEval, ASecondPassDecodesEveryFrameAgainWithTheFinalLengths) {
+  const auto skin = test::shipped_skin_model();
+  eval::TrackEvalOptions o;
+  o.max_frames = 40;
+  o.second_pass = true;
+  auto r = eval::run_track_eval(test::cmu_excerpt_bvh(), skin, o);
+  ASSERT_TRUE(r.ok()) << r.error();
+  ASSERT_TRUE(r->contains("second_pass")) << r->dump();
+  for (const char* e : {"without_evidence", "with_evidence"}) {
+    const auto& again = (*r)["second_pass"][e];
+    EXPECT_EQ(again["frames"], 40) << e;
+    // The first frames' lengths differ (grown online, known from frame 0), so does the error.
+    EXPECT_NE(again["mpjpe_mm"].get<double>(), (*r)[e]["mpjpe_mm"].get<double>()) << e;
+  }
+  o.init = eval::InitMode::lengths;  // calibrated: nothing for a second pass to add
+  r = eval::run_track_eval(test::cmu_excerpt_bvh(), skin, o);
+  ASSERT_TRUE(r.ok()) << r.error();
+  EXPECT_FALSE(r->contains("second_pass"));
 }
 
 TEST(TrackEval, LengthsInitNeedsTheSimulatedCamera) {

@@ -70,6 +70,9 @@ Command add_track_eval_command(CLI::App& app) {
   cmd->add_flag("--follow-scale", a->o.follow_scale,
                 "with --init lengths: follow the body's scale from the tracked feet (full body) "
                 "or face (upper body), as the box does");
+  cmd->add_flag("--second-pass", a->o.second_pass,
+                "with --init none: decode again with the first pass's final lengths known from "
+                "frame 0 (as `mocap redecode`); reported under second_pass");
   cmd->add_option("--skin-model", a->skin_model, "skin model file (default: the shipped one)");
   cmd->add_option("--snapshot", a->o.snapshot_path, "write a PNG of one tracked frame");
   cmd->add_option("--frame", a->o.snapshot_frame, "the frame for --snapshot")->check(CLI::Range(0, 10000000));

@@ -197,7 +197,11 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
     for (Eigen::Vector3f& p : joints) p /= s;
     m.add(truth3[static_cast<std::size_t>(pose.frame)], joints);
   };
+  // What the decoders were fed, for --second-pass.
+  std::vector<std::pair<Joints2, ImageEvidence>> fed;
+  const bool second_pass = options.second_pass && options.init == InitMode::none;
   const auto decode = [&](const Joints2& joints, const ImageEvidence& evidence) {
+    if (second_pass) fed.emplace_back(joints, evidence);
     PoseEstimate pose;
     if (decoder.push(joints, nullptr, pose)) add_pose(metrics, pose);
     if (decoder_ev.push(joints, &evidence, pose)) add_pose(metrics_ev, pose);
@@ -334,6 +338,23 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
   PoseEstimate pose;
   while (decoder.flush(pose)) add_pose(metrics, pose);
   while (decoder_ev.flush(pose)) add_pose(metrics_ev, pose);
+  // As `mocap redecode`: the same joints again, the first pass's final lengths known.
+  MetricsAccumulator metrics2(body, scene->mm_per_px), metrics2_ev(body, scene->mm_per_px);
+  if (second_pass) {
+    FlipDecoder again(dc), again_ev(dc);
+    for (const UnaryCost* u : options.unary_costs) {
+      again.add_unary_cost(u);
+      again_ev.add_unary_cost(u);
+    }
+    again.set_known_lengths(decoder.lengths());
+    again_ev.set_known_lengths(decoder_ev.lengths());
+    for (const auto& [joints, evidence] : fed) {
+      if (again.push(joints, nullptr, pose)) add_pose(metrics2, pose);
+      if (again_ev.push(joints, &evidence, pose)) add_pose(metrics2_ev, pose);
+    }
+    while (again.flush(pose)) add_pose(metrics2, pose);
+    while (again_ev.flush(pose)) add_pose(metrics2_ev, pose);
+  }
   if (calibrating && frames <= lead) return Error{"the clip is too short to score after the calibration pose"};
   frames -= lead;  // the counts below are the clip's frames
 
@@ -408,6 +429,9 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
   j["flip_accuracy"] = m.flip_accuracy;
   j["without_evidence"] = to_json(m, body);
   j["with_evidence"] = to_json(metrics_ev.summary(), body);
+  if (second_pass)
+    j["second_pass"] = {{"without_evidence", to_json(metrics2.summary(), body)},
+                        {"with_evidence", to_json(metrics2_ev.summary(), body)}};
   j["unary_costs"] = options.unary_costs.size();
   return j;
 }

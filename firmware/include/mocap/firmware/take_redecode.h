@@ -3,7 +3,9 @@
 // Online, the first frames are decoded with lengths still growing toward the true ones; on the
 // held-out clips knowing them from the start raises flip accuracy from 0.772 to 0.799 (upper
 // body) and from 0.780 to 0.818 (full body) (`mocap eval --init none --second-pass`;
-// docs/ACCURACY.md). Runs on a host (`mocap redecode`), after the take is copied off the box.
+// docs/ACCURACY.md); through the tracker only 0.433 -> 0.442 and 0.399 -> 0.411, and MPJPE
+// worse where the tracker loses the dancer (docs/TRACKING.md). Runs on a host (`mocap redecode`),
+// after the take is copied off the box.
 //
 // The take's joints3d.csv, take.bvh and take.json are rewritten, each through a temporary file
 // and a rename, in that order; take.json gains "second_pass". A run cut short leaves every file

@@ -44,6 +44,9 @@ struct TrackEvalOptions {
   // With --init lengths: follow the body's scale from the tracked feet (full body) or face (upper
   // body), as the box does (firmware TakePipeline, core BodyScale).
   bool follow_scale = false;
+  // With --init none: decode the tracked joints again, the first pass's final lengths known from
+  // frame 0 (as `mocap redecode` does to a take without the calibration pose).
+  bool second_pass = false;
   // Pose costs (priors) added to both decoders; not owned, must outlive the run.
   std::vector<const UnaryCost*> unary_costs;
 };
