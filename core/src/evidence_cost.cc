@@ -63,7 +63,8 @@ void add_path(Joint j, int sign, std::array<int, kMaxLinks>& coefficient) {
 
 }  // namespace
 
-void ScaleCueCost::prepare(const FrameGeometry& g, const ImageEvidence& evidence, BodyKind body) {
+void ScaleCueCost::prepare(const FrameGeometry& g, const ImageEvidence& evidence, BodyKind body,
+                           float length_sigma_px) {
   const int joints = joint_count(body);
   const float floor = std::log1p(kScaleOutlier);
   cues_ = 0;
@@ -80,10 +81,14 @@ void ScaleCueCost::prepare(const FrameGeometry& g, const ImageEvidence& evidence
     std::array<float, kMaxPathLinks> step{};  // offset * coefficient, two-state links first
     int hidden = 0;                           // one-state links, after them
     std::array<float, kMaxPathLinks> hidden_step{};
+    float variance = c.sigma_px * c.sigma_px;
     for (int l = 0; l < kMaxLinks; ++l) {
       const int k = coefficient[static_cast<std::size_t>(l)];
       if (k == 0) continue;
       const auto li = static_cast<std::size_t>(l);
+      // d(dz)/dl = l / dz: var = (l s)^2 / dz^2, bounded by l s as dz -> 0 (the resolution).
+      const float ls = g.d2[li].norm() * length_sigma_px, dz = g.dz_seen[li];
+      if (ls > 0) variance += static_cast<float>(k * k) * ls * ls / (dz * dz + ls);
       if (g.two_state_mask >> l & 1U) {
         step[static_cast<std::size_t>(cue.count)] = static_cast<float>(k) * g.dz[li];
         cue.links[static_cast<std::size_t>(cue.count++)] = static_cast<std::int8_t>(l);
@@ -91,7 +96,7 @@ void ScaleCueCost::prepare(const FrameGeometry& g, const ImageEvidence& evidence
         hidden_step[static_cast<std::size_t>(hidden++)] = static_cast<float>(k) * g.dz_seen[li];
       }
     }
-    const float s = std::max(c.sigma_px, 1e-3f);
+    const float s = std::max(std::sqrt(variance), 1e-3f);
     const float inv = 1.0f / (2 * s * s);
     const int entries = 1 << cue.count, hidden_combos = 1 << hidden;
     for (int e = 0; e < entries; ++e) {

@@ -276,7 +276,7 @@ void FlipDecoder::Impl::build_layer(Layer& L, const Joints2& px, const ImageEvid
   L.unary.assign(static_cast<std::size_t>(n), 0.0f);
   const bool cues = evidence != nullptr && evidence->cue_count > 0;
   const bool scale = evidence != nullptr && evidence->scale_cue_count > 0;
-  if (scale) scale_cues.prepare(L.g, *evidence, config.body);
+  if (scale) scale_cues.prepare(L.g, *evidence, config.body, std::sqrt(2.0f) * config.noise_px);
   if (unary_count > 0 || cues || scale) {
     // Tabulated costs need no pose per candidate; build it only for the others and the cues.
     bool need_pose = cues;

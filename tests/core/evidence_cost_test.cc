@@ -62,6 +62,7 @@ ScaleCue wrist_cue(float depth_px, float sigma_px) {
 // wrist is 5 + 15 + 20 + 10 = 50 px nearer than the waist.
 FrameGeometry left_arm_geometry() {
   FrameGeometry g;
+  g.d2.fill(Eigen::Vector2f::Zero());  // no 2D lengths: no noise through the offsets
   const std::pair<int, float> offsets[] = {{link::left_clavicle, 5},
                                            {link::left_upper_arm, 15},
                                            {link::left_forearm, 20},
@@ -102,6 +103,33 @@ TEST(ScaleCost, ScoresEachMaskByTheDepthItGivesThePart) {
   off.add(wrist_cue(60, 10));
   cost.prepare(g, off, BodyKind::upper);
   EXPECT_NEAR(cost.cost(kArmForward), floor_cost(std::exp(-0.5f)), 1e-4f);
+}
+
+TEST(ScaleCost, TheTwoDNoiseWidensAPreciseCue) {
+  // The forearm seen 30 px long with a 20 px offset: a 2D length off by s moves its offset by
+  // 30 / 20 s, so the predicted wrist depth is uncertain however precise the cue is.
+  FrameGeometry g = left_arm_geometry();
+  g.d2[link::left_forearm] = {30.0f, 0.0f};
+  ImageEvidence e;
+  e.add(wrist_cue(53, 0.1f));  // 3 px from what the mask gives
+  ScaleCueCost cost;
+  cost.prepare(g, e, BodyKind::upper);  // no 2D noise: 30 sigma off, the outlier floor
+  EXPECT_NEAR(cost.cost(kArmForward), floor_cost(0.0f), 1e-4f);
+  const float s = std::sqrt(2.0f);  // a length's std. dev. at 1 px of joint noise
+  cost.prepare(g, e, BodyKind::upper, s);
+  const float variance = 0.01f + (30 * s) * (30 * s) / (20 * 20 + 30 * s);
+  EXPECT_NEAR(cost.cost(kArmForward), floor_cost(std::exp(-9.0f / (2 * variance))), 1e-4f);
+  EXPECT_LT(cost.cost(kArmForward), 0.5f * floor_cost(0.0f));
+  // A link in the plane (dz 0) adds at most its resolution, 30 s, not an infinite variance. The
+  // wrist is then 30 px nearer than the waist, and the cue again 3 px from it.
+  g.dz_seen[link::left_forearm] = 0;
+  g.dz[link::left_forearm] = 0;
+  g.two_state_mask = static_cast<std::uint16_t>(g.two_state_mask & ~(1U << link::left_forearm));
+  ImageEvidence nearer;
+  nearer.add(wrist_cue(33, 0.1f));
+  cost.prepare(g, nearer, BodyKind::upper, s);
+  const float in_plane = 0.01f + 30 * s;
+  EXPECT_NEAR(cost.cost(kArmForward), floor_cost(std::exp(-9.0f / (2 * in_plane))), 1e-4f);
 }
 
 TEST(ScaleCost, AOneStateLinkCountsWithEitherSign) {

@@ -43,7 +43,11 @@ class ScaleCueCost {
  public:
   static constexpr int kMaxPathLinks = 7;  // wrist to the other side's ankle
 
-  void prepare(const FrameGeometry& g, const ImageEvidence& evidence, BodyKind body);
+  // `length_sigma_px`: the std. dev. of a 2D link length (sqrt(2) x the joints' noise). The
+  // candidate's predicted d carries that noise through each offset, dz = sqrt(L^2 - l^2), by
+  // l / dz (bounded near the plane); its variance adds to the cue's own.
+  void prepare(const FrameGeometry& g, const ImageEvidence& evidence, BodyKind body,
+               float length_sigma_px = 0.0f);
   float cost(FlipMask mask) const;
   int cues() const { return cues_; }
 
