@@ -113,10 +113,11 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
   dc.noise_px = 2.0f;
   // The same tracked joints through two decoders: without the image's depth evidence and with it.
   FlipDecoder decoder(dc), decoder_ev(dc);
-  for (const UnaryCost* u : options.unary_costs) {
-    decoder.add_unary_cost(u);
-    decoder_ev.add_unary_cost(u);
-  }
+  const auto add_costs = [&](FlipDecoder& d) {
+    for (const UnaryCost* u : options.unary_costs) d.add_unary_cost(u);
+  };
+  add_costs(decoder);
+  add_costs(decoder_ev);
 
   cv::Mat background(tc.height, tc.width, CV_8UC3), bgr(tc.height, tc.width, CV_8UC3), yuv;
   const auto view_of = [&](const cv::Mat& m) {
@@ -342,10 +343,8 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
   MetricsAccumulator metrics2(body, scene->mm_per_px), metrics2_ev(body, scene->mm_per_px);
   if (second_pass) {
     FlipDecoder again(dc), again_ev(dc);
-    for (const UnaryCost* u : options.unary_costs) {
-      again.add_unary_cost(u);
-      again_ev.add_unary_cost(u);
-    }
+    add_costs(again);
+    add_costs(again_ev);
     again.set_known_lengths(decoder.lengths());
     again_ev.set_known_lengths(decoder_ev.lengths());
     for (const auto& [joints, evidence] : fed) {
