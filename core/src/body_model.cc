@@ -42,4 +42,10 @@ std::string link_name(int link) {
   return out;
 }
 
+std::optional<int> link_from_name(std::string_view name) {
+  for (int l = 0; l < kMaxLinks; ++l)
+    if (link_name(l) == name) return l;
+  return std::nullopt;
+}
+
 }  // namespace mocap

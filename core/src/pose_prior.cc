@@ -34,6 +34,12 @@ constexpr std::uint16_t bits(std::initializer_list<int> links) {
 constexpr std::uint16_t kTrunk = bits({link::torso, link::left_clavicle, link::right_clavicle});
 constexpr std::uint16_t kPelvis = bits({link::torso, link::left_pelvis, link::right_pelvis});
 
+// The von Mises-Fisher density on the unit sphere (per steradian) is
+// vmf_norm(kappa) exp(kappa (x.mu - 1)).
+double vmf_norm(double kappa) {
+  return kappa / (2.0 * std::numbers::pi * (1.0 - std::exp(-2.0 * kappa)));
+}
+
 // --- The file format --------------------------------------------------------------------------
 constexpr char kMagic[8] = {'M', 'O', 'C', 'P', 'R', 'I', 'O', 'R'};
 constexpr std::size_t kHeaderBytes = 8 + 4 * 4;  // magic, version, face bins, terms, reserved
@@ -320,8 +326,7 @@ Result<PosePrior> PosePriorTrainer::build() const {
   std::vector<Vec3> centres(static_cast<std::size_t>(bins));
   for (int b = 0; b < bins; ++b) centres[static_cast<std::size_t>(b)] = cube_.centre(b);
   const double kappa = options_.kappa;
-  // vMF density on the unit sphere: kappa / (2 pi (1 - exp(-2 kappa))) exp(kappa (x.mu - 1)).
-  const double norm = kappa / (2.0 * std::numbers::pi * (1.0 - std::exp(-2.0 * kappa)));
+  const double norm = vmf_norm(kappa);
   const double uniform = 1.0 / (4.0 * std::numbers::pi);
   std::vector<float> table(static_cast<std::size_t>(kPriorTerms * bins));
   for (int t = 0; t < kPriorTerms; ++t) {
@@ -342,6 +347,29 @@ Result<PosePrior> PosePriorTrainer::build() const {
     }
   }
   return PosePrior(cube_, std::move(table));
+}
+
+Result<PosePrior> adapt_prior_to_pose(const PosePrior& prior, const Joints3& pose, BodyKind body,
+                                      const PriorAdaptOptions& options) {
+  if (!(options.kappa > 0.0f) || !(options.share >= 0.0f && options.share <= 1.0f))
+    return Error{"prior adaptation: kappa must be > 0 and the share in [0, 1]"};
+  const CubeMap& cube = prior.cube();
+  const int bins = cube.bins();
+  if (prior.table().size() != static_cast<std::size_t>(kPriorTerms * bins))
+    return Error{"prior adaptation: the prior is empty"};
+  const double norm = vmf_norm(options.kappa);
+  std::vector<float> table = prior.table();
+  for (int t = 0; t < link_count(body); ++t) {
+    Vec3 mean;
+    if (!(options.terms >> t & 1U) || !prior_term_direction(pose, body, t, mean)) continue;
+    mean.normalize();
+    for (int b = 0; b < bins; ++b) {
+      float& v = table[static_cast<std::size_t>(t * bins + b)];
+      const double own = norm * std::exp(options.kappa * (mean.dot(cube.centre(b)) - 1.0));
+      v = static_cast<float>(-std::log(options.share * own + (1.0 - options.share) * std::exp(-v)));
+    }
+  }
+  return PosePrior(cube, std::move(table));
 }
 
 }  // namespace mocap

@@ -220,6 +220,72 @@ TEST(PosePriorCost, FactoredTablesGiveExactlyTheDirectCost) {
   }
 }
 
+// A dancer whose shoulders sit behind the neck (as on several clips), or that pose with both
+// clavicles' depth signs flipped: the shoulders as far in front.
+Joints3 shoulders_behind(float z) {
+  Joints3 p = test::with(test::standing_person(), Joint::left_shoulder, Joint::neck, {50, -4, -z});
+  return test::with(p, Joint::right_shoulder, Joint::neck, {-50, -4, -z});
+}
+
+TEST(AdaptedPrior, PrefersTheFirstPosesShouldersToTheirMirrorImage) {
+  const Joints3 first = shoulders_behind(15), mirror = shoulders_behind(-15);
+  auto adapted = adapt_prior_to_pose(shipped(), first, BodyKind::full);
+  ASSERT_TRUE(adapted) << adapted.error();
+  const auto own = adapted->term_costs(first, BodyKind::full);
+  const auto flipped = adapted->term_costs(mirror, BodyKind::full);
+  const auto trained = shipped().term_costs(first, BodyKind::full);
+  for (int t : {link::left_clavicle, link::right_clavicle}) {
+    EXPECT_GT(flipped[t] - own[t], 2.0f) << link_name(t);
+    EXPECT_LT(own[t], trained[t]) << link_name(t);  // the first pose's own direction gains
+  }
+}
+
+TEST(AdaptedPrior, AllowsWhatThePopulationAllowsAndLeavesTheOtherTermsAlone) {
+  // Every density is at least (1 - share) of the trained one, so no direction costs more than
+  // -log(1 - share) nats extra; the terms not chosen are the trained ones bit for bit.
+  PriorAdaptOptions options;
+  options.share = 0.6f;
+  auto adapted = adapt_prior_to_pose(shipped(), shoulders_behind(15), BodyKind::full, options);
+  ASSERT_TRUE(adapted) << adapted.error();
+  const int bins = shipped().cube().bins();
+  const float most = -std::log(1.0f - options.share) + 1e-4f;
+  for (int t = 0; t < kPriorTerms; ++t)
+    for (int b = 0; b < bins; ++b) {
+      const std::size_t i = static_cast<std::size_t>(t * bins + b);
+      const float before = shipped().table()[i], after = adapted->table()[i];
+      if (options.terms >> t & 1U)
+        ASSERT_LE(after, before + most) << link_name(t) << " bin " << b;
+      else
+        ASSERT_EQ(after, before) << link_name(t) << " bin " << b;
+    }
+  // Still a prior the file format takes.
+  EXPECT_TRUE(PosePrior::parse(adapted->serialize()));
+}
+
+TEST(AdaptedPrior, UpperBodyAdaptsOnlyItsOwnTerms) {
+  auto adapted = adapt_prior_to_pose(shipped(), shoulders_behind(15), BodyKind::upper);
+  ASSERT_TRUE(adapted) << adapted.error();
+  const int bins = shipped().cube().bins();
+  for (int t : {link::left_pelvis, link::right_pelvis})
+    for (int b = 0; b < bins; ++b)
+      ASSERT_EQ(adapted->table()[static_cast<std::size_t>(t * bins + b)],
+                shipped().table()[static_cast<std::size_t>(t * bins + b)]);
+}
+
+TEST(AdaptedPrior, BadOptionsAndAnEmptyPriorAreErrors) {
+  PriorAdaptOptions flat;
+  flat.kappa = 0;
+  auto r = adapt_prior_to_pose(shipped(), test::standing_person(), BodyKind::full, flat);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().find("kappa"), std::string::npos) << r.error();
+  PriorAdaptOptions over;
+  over.share = 1.5f;
+  EXPECT_FALSE(adapt_prior_to_pose(shipped(), test::standing_person(), BodyKind::full, over));
+  r = adapt_prior_to_pose(PosePrior{}, test::standing_person(), BodyKind::full);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().find("empty"), std::string::npos) << r.error();
+}
+
 TEST(ShippedPrior, SerializesToTheSameBytes) {
   EXPECT_EQ(shipped().serialize(), read_bytes(kShipped));
 }

@@ -151,6 +151,40 @@ TEST(EvalRun, LengthsInitGivesTheCalibrationsLengthsAndNoSign) {
   EXPECT_GT(worst, 0.05);
 }
 
+TEST(EvalRun, AKnownFirstPoseAdaptsTheLearnedPrior) {
+  auto prior = load_pose_prior(MOCAP_FIXTURES_DIR "/../../data/prior/cmu_pose_prior.bin");
+  ASSERT_TRUE(prior.ok()) << prior.error();
+  const PosePriorCost learned(*prior, BodyKind::full, 64.0f);
+  EvalOptions o;
+  o.scene.body = BodyKind::full;
+  o.baselines = false;
+  o.unary_costs = {&learned};
+  o.learned_prior = &learned;
+  o.init = InitMode::truth;
+  auto r = run_eval(excerpt(), o);
+  ASSERT_TRUE(r.ok()) << r.error();
+  ASSERT_TRUE(r->contains("prior_adapted"));
+  EXPECT_EQ((*r)["prior_adapted"]["terms"].size(), 5u);  // head, clavicles, pelvis links
+  EXPECT_EQ((*r)["prior_adapted"]["kappa"], 120.0);
+  const double adapted_mpjpe = (*r)["mpjpe_mm"];
+  // Not asked, or no first pose known: the prior as trained.
+  o.adapt_prior = false;
+  r = run_eval(excerpt(), o);
+  ASSERT_TRUE(r.ok()) << r.error();
+  EXPECT_FALSE(r->contains("prior_adapted"));
+  EXPECT_NE((*r)["mpjpe_mm"].get<double>(), adapted_mpjpe);  // the decoder saw the adapted one
+  o.adapt_prior = true;
+  o.init = InitMode::lengths;
+  r = run_eval(excerpt(), o);
+  ASSERT_TRUE(r.ok()) << r.error();
+  EXPECT_FALSE(r->contains("prior_adapted"));
+  o.init = InitMode::truth;
+  o.prior_adapt.share = 2.0f;
+  r = run_eval(excerpt(), o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("share"), std::string::npos) << r.error();
+}
+
 TEST(EvalRun, ExhaustiveDecoderFindsTheFastPath) {
   EvalOptions o;
   o.baselines = false;

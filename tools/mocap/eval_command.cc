@@ -17,7 +17,7 @@ namespace {
 struct EvalArgs {
   std::string bvh, map_path, body = "upper", init = "none", cost = "velocity", decoder = "fast",
                              depth = "continuous";
-  std::vector<std::string> evidence;
+  std::vector<std::string> evidence, adapt_terms;
   eval::EvalOptions eo;
   bool json = false, perspective = false;
   PriorOptions priors;
@@ -42,6 +42,15 @@ int run_eval_command(EvalArgs& a) {
   if (a.perspective)
     a.eo.scene.perspective_distance_px = a.eo.scale_sim.camera_distance_m * 1000.0 / kMmPerPx;
   if (!a.priors.load(a.eo.scene.body, a.eo.unary_costs, error)) return fail(error);
+  a.eo.learned_prior = a.priors.prior_cost.get();
+  if (!a.adapt_terms.empty()) {
+    a.eo.prior_adapt.terms = 0;
+    for (const std::string& name : a.adapt_terms) {
+      const std::optional<int> l = link_from_name(name);
+      if (!l) return fail("--prior-adapt-terms: no link " + name);
+      a.eo.prior_adapt.terms = static_cast<std::uint16_t>(a.eo.prior_adapt.terms | 1U << *l);
+    }
+  }
   auto result = eval::run_eval(text, a.eo);
   if (!result) return fail(a.bvh + ": " + result.error());
   print(*result, a.json);
@@ -169,6 +178,21 @@ Command add_eval_command(CLI::App& app) {
   eval->add_flag("--no-collisions", [a](std::int64_t) { a->eo.decoder.collisions = false; },
                  "no collision constraints");
   a->priors.add_to(*eval);
+  eval->add_flag(
+      "--no-prior-adapt", [a](std::int64_t) { a->eo.adapt_prior = false; },
+      "with --init truth: keep the learned prior as trained (by default it is adapted "
+      "to the first pose's head, shoulders and hips)");
+  eval->add_option("--prior-adapt-kappa", eo.prior_adapt.kappa,
+                   "with --init truth: concentration of the first pose's kernel (120: about 5 deg)")
+      ->check(CLI::PositiveNumber);
+  eval->add_option("--prior-adapt-share", eo.prior_adapt.share,
+                   "with --init truth: weight of the first pose's kernel against the learned "
+                   "density")
+      ->check(CLI::Range(0.0, 1.0));
+  eval->add_option("--prior-adapt-terms", a->adapt_terms,
+                   "with --init truth: the prior terms adapted, as link names (neck-head, "
+                   "neck-left_shoulder, ...; neck-waist is the trunk's lean), comma-separated")
+      ->delimiter(',');
   eval->add_flag("--no-baselines", [a](std::int64_t) { a->eo.baselines = false; },
                  "skip the baselines");
   eval->add_flag("--sign-timeline", a->eo.sign_timeline,

@@ -13,6 +13,7 @@
 #include "mocap/core/depth_model.h"
 #include "mocap/core/link_lengths.h"
 #include "mocap/core/skeleton_map.h"
+#include "mocap/eval/adapted_prior.h"
 #include "mocap/eval/metrics.h"
 #include "mocap/eval/truth_report.h"
 
@@ -314,6 +315,13 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
                                   {"cues_per_frame", static_cast<double>(scale.cues()) / frames}};
   }
 
+  auto adapted = adapt_learned_prior(
+      options.unary_costs,
+      init == InitMode::truth && options.adapt_prior ? options.learned_prior : nullptr,
+      scene->truth.front(), options.prior_adapt);
+  if (!adapted) return Error{adapted.error()};
+  const std::vector<const UnaryCost*>& unary = adapted->costs;
+
   LinkLengths known = init == InitMode::lengths
                           ? calibrated_lengths(scene->truth.front(), body, options.scene.noise_px,
                                                options.length_error, options.scene.seed)
@@ -325,15 +333,15 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
   nlohmann::json first_pass;
   if (second_pass) {
     LinkLengths first_lengths;
-    const std::vector<PoseEstimate> first = decode(*scene, config, InitMode::none, known, evidence,
-                                                   options.unary_costs, us, stats, &first_lengths);
+    const std::vector<PoseEstimate> first =
+        decode(*scene, config, InitMode::none, known, evidence, unary, us, stats, &first_lengths);
     known = first_lengths;
     const MetricsSummary s = score(*scene, first, body);
     first_pass = {{"flip_accuracy", s.flip_accuracy}, {"mpjpe_mm", s.mpjpe_mm}};
   }
   const std::vector<PoseEstimate> online =
-      decode(*scene, config, second_pass ? InitMode::lengths : init, known, evidence,
-             options.unary_costs, us, stats, &lengths);
+      decode(*scene, config, second_pass ? InitMode::lengths : init, known, evidence, unary, us,
+             stats, &lengths);
   nlohmann::json j = to_json(score(*scene, online, body), body);
   j["clip"] = options.clip_name;
   j["skeleton"] = std::string(map->convention);
@@ -349,6 +357,7 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
   }
   j["fps"] = scene->fps;
   j["init"] = init_name(init);
+  if (adapted->prior) j["prior_adapted"] = prior_adapt_report(options.prior_adapt, body);
   j["second_pass"] = second_pass;
   if (second_pass) j["first_pass"] = first_pass;
   j["decode_us_per_frame"] = us;
@@ -380,8 +389,7 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
     whole.batch = true;
     double batch_us = 0;
     DecoderStats batch_stats;
-    const auto batch =
-        decode(*scene, whole, init, known, evidence, options.unary_costs, batch_us, batch_stats);
+    const auto batch = decode(*scene, whole, init, known, evidence, unary, batch_us, batch_stats);
     // The batch decoder's own output (its depth model too, over a 32-frame window).
     b["batch"] = to_json(score(*scene, batch, body), body);
   }

@@ -108,6 +108,7 @@ std::optional<BodyKind> body_from_name(std::string_view name);
 std::string_view body_name(BodyKind body);
 // "neck-head", "left_elbow-left_wrist", ...: how links are named in reports.
 std::string link_name(int link);
+std::optional<int> link_from_name(std::string_view name);
 
 // Coordinates. 2D joints are image pixels: u right, v down. 3D joints are in the camera frame, in
 // pixels of the same image: x right, y up, z toward the camera, so a point (x, y, z) is seen at

@@ -90,6 +90,27 @@ class PosePrior {
   std::vector<float> table_;
 };
 
+// What a known first pose (paper §4, assumption 3) tells beyond its signs and lengths: where this
+// dancer's head, shoulders and hips sit in the trunk's frame. Those directions differ from
+// skeleton to skeleton (and dancer to dancer) more than within a take, which is why the
+// population's terms for them carry over worst (docs/PRIOR.md). Each chosen term's density
+// becomes share x a von Mises-Fisher kernel around the first pose's direction plus (1 - share) x
+// the population's. Defaults chosen on the training split (docs/PRIOR.md, "Adapted to a known
+// first pose").
+struct PriorAdaptOptions {
+  std::uint16_t terms = (1U << link::head) | (1U << link::left_clavicle) |
+                        (1U << link::right_clavicle) | (1U << link::left_pelvis) |
+                        (1U << link::right_pelvis);
+  float kappa = 120.0f;  // about 5 degrees s.d.
+  float share = 0.6f;
+};
+
+// The prior adapted to one pose (camera frame, any scale). Terms the body lacks, or whose frame
+// the pose cannot build, stay as they were. Errors: kappa not > 0, share outside [0, 1], an empty
+// prior. Allocates (once, before decoding).
+Result<PosePrior> adapt_prior_to_pose(const PosePrior& prior, const Joints3& pose, BodyKind body,
+                                      const PriorAdaptOptions& options = {});
+
 // The prior as a decoder cost: weight x PosePrior::cost for the given body. Not owning.
 // Factored evaluation (factored_cost.h): each term reads the signs of prior_term_links(term)
 // only (at most 5 links), so a frame's first candidate fills a table per term (about 140 term
@@ -103,6 +124,9 @@ class PosePriorCost final : public UnaryCost {
   bool by_mask() const override { return true; }
   void prepare(const FrameGeometry& g) const override;
   float mask_cost(FlipMask mask) const override { return weight_ * tables_.sum(mask); }
+  const PosePrior& prior() const { return *prior_; }
+  BodyKind body() const { return body_; }
+  float weight() const { return weight_; }
 
  private:
   void fill(const FrameGeometry& g) const;

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mocap/core/flip_decoder.h"
+#include "mocap/core/pose_prior.h"
 #include "mocap/core/result.h"
 #include "mocap/core/scene.h"
 #include "mocap/eval/body_scale_undo.h"
@@ -54,6 +55,11 @@ struct EvalOptions {
   // Pose costs (priors) added to every candidate of the decoder and of the batch baseline; not
   // owned, they must outlive run_eval.
   std::vector<const UnaryCost*> unary_costs;
+  // The learned prior among unary_costs (null: none). With InitMode::truth it is adapted to the
+  // first pose (adapted_prior.h) unless adapt_prior is false.
+  const PosePriorCost* learned_prior = nullptr;
+  bool adapt_prior = true;
+  PriorAdaptOptions prior_adapt{};
 };
 
 // Runs the evaluation on the text of a BVH file. Errors: bad BVH, unmappable skeleton, bad
