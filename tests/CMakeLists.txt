@@ -41,6 +41,10 @@ set_tests_properties(mocap_cli.installed_binary_runs PROPERTIES FIXTURES_REQUIRE
 # and training a prior from a fixture clip.
 add_test(NAME mocap_cli.eval_with_priors COMMAND mocap eval --bvh ${MOCAP_FIXTURES_DIR}/cmu_131_01_excerpt.bvh --body full --prior ${PROJECT_SOURCE_DIR}/data/prior/cmu_pose_prior.bin --anatomy --json --no-baselines)
 set_tests_properties(mocap_cli.eval_with_priors PROPERTIES PASS_REGULAR_EXPRESSION "\"flip_accuracy\"")
+add_test(NAME mocap_cli.eval_adapts_the_prior_to_named_terms COMMAND mocap eval --bvh ${MOCAP_FIXTURES_DIR}/cmu_131_01_excerpt.bvh --init truth --prior ${PROJECT_SOURCE_DIR}/data/prior/cmu_pose_prior.bin --prior-adapt-terms neck-head,neck-waist --json --no-baselines)
+set_tests_properties(mocap_cli.eval_adapts_the_prior_to_named_terms PROPERTIES PASS_REGULAR_EXPRESSION "\"terms\": \\[[ \n]*\"neck-head\",[ \n]*\"neck-waist\"")
+add_test(NAME mocap_cli.eval_bad_prior_adapt_term_fails COMMAND mocap eval --bvh ${MOCAP_FIXTURES_DIR}/cmu_131_01_excerpt.bvh --init truth --prior ${PROJECT_SOURCE_DIR}/data/prior/cmu_pose_prior.bin --prior-adapt-terms neck-tail)
+set_tests_properties(mocap_cli.eval_bad_prior_adapt_term_fails PROPERTIES PASS_REGULAR_EXPRESSION "--prior-adapt-terms: no link neck-tail")
 add_test(NAME mocap_cli.prior_train_on_fixture COMMAND mocap prior-train --bvh ${MOCAP_FIXTURES_DIR}/cmu_02_03_excerpt.bvh --out ${CMAKE_BINARY_DIR}/fixture_prior.bin)
 set_tests_properties(mocap_cli.prior_train_on_fixture PROPERTIES PASS_REGULAR_EXPRESSION "\"frames\"")
 # `mocap prior-score`: the shipped prior alone tells most signs of a training excerpt's true
