@@ -61,5 +61,11 @@ TEST(BodyModel, LinkNamesJoinParentAndChild) {
   EXPECT_EQ(link_name(kMaxLinks), "?");
 }
 
+TEST(BodyModel, LinkNamesRoundTrip) {
+  for (int l = 0; l < kMaxLinks; ++l) EXPECT_EQ(link_from_name(link_name(l)), l) << l;
+  EXPECT_FALSE(link_from_name("neck-tail"));
+  EXPECT_FALSE(link_from_name("?"));
+}
+
 }  // namespace
 }  // namespace mocap
