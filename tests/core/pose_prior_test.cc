@@ -234,7 +234,9 @@ TEST(AdaptedPrior, PrefersTheFirstPosesShouldersToTheirMirrorImage) {
   const auto own = adapted->term_costs(first, BodyKind::full);
   const auto flipped = adapted->term_costs(mirror, BodyKind::full);
   const auto trained = shipped().term_costs(first, BodyKind::full);
+  const auto trained_flipped = shipped().term_costs(mirror, BodyKind::full);
   for (int t : {link::left_clavicle, link::right_clavicle}) {
+    EXPECT_LT(std::abs(trained_flipped[t] - trained[t]), 0.5f) << link_name(t);  // blind
     EXPECT_GT(flipped[t] - own[t], 2.0f) << link_name(t);
     EXPECT_LT(own[t], trained[t]) << link_name(t);  // the first pose's own direction gains
   }
