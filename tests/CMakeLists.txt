@@ -19,24 +19,44 @@ else()
   set(MOCAP_UNDER_EMULATION 0)
 endif()
 
+# mocap_test_suite(NAME DIR [SHARDS N] LIBRARIES...): one binary of DIR/*_test.cc. Natively each
+# test is a CTest test of its own. Under qemu-user a start of a binary that links OpenCV costs
+# ~0.7 s (its 276 shared libraries relocated by an emulated ld.so), a fifth of the suite's time
+# when paid per test: there the binary runs as N GoogleTest shards (GTEST_TOTAL_SHARDS and
+# GTEST_SHARD_INDEX; every test still runs, and gtest names each one that fails or skips).
 function(mocap_test_suite name dir)
+  cmake_parse_arguments(PARSE_ARGV 2 arg "" "SHARDS" "")
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cc)
   add_executable(${name} ${sources})
-  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main mocap_warnings)
+  target_link_libraries(${name} PRIVATE ${arg_UNPARSED_ARGUMENTS} GTest::gtest GTest::gtest_main
+                                        mocap_warnings)
   target_compile_definitions(${name} PRIVATE MOCAP_FIXTURES_DIR="${MOCAP_FIXTURES_DIR}"
                                              MOCAP_SHARED_DATA_DIR="${MOCAP_SHARED_DATA_DIR}"
                                              MOCAP_UNDER_EMULATION=${MOCAP_UNDER_EMULATION})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  if(NOT MOCAP_UNDER_EMULATION)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+    return()
+  endif()
+  if(NOT arg_SHARDS)
+    set(arg_SHARDS 1)
+  endif()
+  math(EXPR last "${arg_SHARDS} - 1")
+  foreach(i RANGE ${last})
+    set(test ${name}.shard_${i}_of_${arg_SHARDS})
+    add_test(NAME ${test} COMMAND ${name})
+    set_tests_properties(${test} PROPERTIES
+                         ENVIRONMENT "GTEST_TOTAL_SHARDS=${arg_SHARDS};GTEST_SHARD_INDEX=${i}")
+  endforeach()
 endfunction()
 
-mocap_test_suite(mocap_core_tests core mocap_core)
+mocap_test_suite(mocap_core_tests core SHARDS 2 mocap_core)
 # The pose network (core keypoints/): the shipped models, a real photograph, synthetic models
 # (tests/support/tiny_tflite.h); mocap_eval brings the allocation counter.
-mocap_test_suite(mocap_keypoints_tests keypoints mocap_core mocap_eval opencv_imgcodecs opencv_imgproc)
+mocap_test_suite(mocap_keypoints_tests keypoints SHARDS 4 mocap_core mocap_eval opencv_imgcodecs opencv_imgproc)
 target_include_directories(mocap_keypoints_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_include_directories(mocap_keypoints_tests SYSTEM PRIVATE ${FLATBUFFERS_INCLUDE_DIR})
 target_compile_definitions(mocap_keypoints_tests PRIVATE MOCAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-mocap_test_suite(mocap_eval_tests eval mocap_eval)
+mocap_test_suite(mocap_eval_tests eval SHARDS 4 mocap_eval)
 target_include_directories(mocap_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_include_directories(mocap_eval_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 # The simulated camera; mocap_eval brings the allocation counter. The solids' geometry is tested
@@ -50,7 +70,8 @@ set_tests_properties(mocap_cli.missing_file_fails PROPERTIES WILL_FAIL TRUE)
 add_test(NAME mocap_cli.eval_on_fixture COMMAND mocap eval --bvh ${MOCAP_FIXTURES_DIR}/cmu_131_01_excerpt.bvh --body full --json)
 set_tests_properties(mocap_cli.eval_on_fixture PROPERTIES PASS_REGULAR_EXPRESSION "\"flip_accuracy\"")
 add_test(NAME mocap_cli.install COMMAND ${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix ${CMAKE_BINARY_DIR}/test-install)
-add_test(NAME mocap_cli.installed_binary_runs COMMAND ${CMAKE_CROSSCOMPILING_EMULATOR} ${CMAKE_BINARY_DIR}/test-install/bin/mocap bench --repeats 1 --exhaustive-frames 2 --keypoint-frames 2)
+# The installed binary finds its data (models, prior, skin model): a bench run on a 1 s clip.
+add_test(NAME mocap_cli.installed_binary_runs COMMAND ${CMAKE_CROSSCOMPILING_EMULATOR} ${CMAKE_BINARY_DIR}/test-install/bin/mocap bench --bvh ${MOCAP_FIXTURES_DIR}/cmu_131_01_excerpt.bvh --repeats 1 --exhaustive-frames 2 --keypoint-frames 2)
 set_tests_properties(mocap_cli.install PROPERTIES FIXTURES_SETUP installed)
 set_tests_properties(mocap_cli.installed_binary_runs PROPERTIES FIXTURES_REQUIRED installed PASS_REGULAR_EXPRESSION "allocations_per_frame")
 # The pose priors from the command line: the shipped prior and the anatomical terms in mocap eval,
@@ -102,7 +123,7 @@ if(EXISTS ${MOCAP_SKIN_SAMPLES} AND MOCAP_PYTHON3)
 endif()
 
 # The tracker (paper §3) on drawn frames; mocap_eval brings the drawing and the allocation counter.
-mocap_test_suite(mocap_tracking_tests tracking mocap_eval mocap_sim)
+mocap_test_suite(mocap_tracking_tests tracking SHARDS 3 mocap_eval mocap_sim)
 add_test(NAME mocap_cli.skin_eval_scores COMMAND mocap skin-eval --csv ${CMAKE_CURRENT_SOURCE_DIR}/tracking/skin_samples.csv)
 set_tests_properties(mocap_cli.skin_eval_scores PROPERTIES PASS_REGULAR_EXPRESSION "\"f1\": 1.0")
 add_test(NAME mocap_cli.skin_eval_bad_model_fails COMMAND mocap skin-eval --csv ${CMAKE_CURRENT_SOURCE_DIR}/tracking/skin_samples.csv --model ${CMAKE_CURRENT_SOURCE_DIR}/tracking/skin_samples.csv)
@@ -120,14 +141,14 @@ mocap_test_suite(mocap_platform_device_tests platform_devices mocap_sim_camera m
 # The libgpiod backend the build chose, linked against a fake of that API on a scripted chip.
 mocap_test_suite(mocap_gpiod_tests gpiod mocap_gpiod_objects GTest::gmock)
 target_sources(mocap_gpiod_tests PRIVATE gpiod/fake_gpiod_state.cc gpiod/fake_gpiod_v${MOCAP_GPIOD_API}.cc)
-mocap_test_suite(mocap_firmware_tests firmware mocap_firmware_sim)
+mocap_test_suite(mocap_firmware_tests firmware SHARDS 10 mocap_firmware_sim)
 target_compile_definitions(mocap_firmware_tests PRIVATE MOCAP_BOX_COMMAND="${MOCAP_TARGET_LAUNCHER}$<TARGET_FILE:mocapbox>"
                            MOCAP_CLI_COMMAND="${MOCAP_TARGET_LAUNCHER}$<TARGET_FILE:mocap>"
                            MOCAP_FIRMWARE_DIR="${PROJECT_SOURCE_DIR}/firmware"
                            MOCAP_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 add_dependencies(mocap_firmware_tests mocapbox mocap)
 target_include_directories(mocap_firmware_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-mocap_test_suite(mocap_box_alloc_tests firmware_alloc mocap_firmware_sim mocap_eval)
+mocap_test_suite(mocap_box_alloc_tests firmware_alloc SHARDS 4 mocap_firmware_sim mocap_eval)
 target_compile_definitions(mocap_box_alloc_tests PRIVATE MOCAP_BOX_COMMAND="${MOCAP_TARGET_LAUNCHER}$<TARGET_FILE:mocapbox>")
 target_include_directories(mocap_box_alloc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 

@@ -132,6 +132,8 @@ int run_sim_box(BoxConfig config, const SimRunOptions& options) {
   camera_options.height = config.camera.height;
   camera_options.yuv420 = scenario->yuv420;
   camera_options.seed = scenario->seed;
+  // On the truth joints the picture is only seen in the review video.
+  camera_options.draw_dancer = !scenario->truth_joints || config.take.review_video;
   auto camera_made = platform::SimCamera::create(clock, *dancer, camera_options, camera_faults);
   if (!camera_made) {
     std::fprintf(stderr, "mocapbox: %s\n", camera_made.error().c_str());

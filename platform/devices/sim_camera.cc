@@ -18,6 +18,7 @@ Result<std::unique_ptr<SimCamera>> SimCamera::create(SimClock& clock, const SimD
   o.fps = options.fps;
   o.format = options.yuv420 ? sim::PixelFormat::yuv420 : sim::PixelFormat::bgr;
   o.seed = options.seed;
+  o.draw_dancer = options.draw_dancer;
   // The scripted drops and stalls: sensor frames that never arrive (the sequence jumps).
   for (std::int64_t s = 0, n = std::llround(24 * 3600 * options.fps); s < n; ++s) {
     if (c->faults_.loss_ns >= 0 && c->faults_.loss_duration_ns < 0 &&

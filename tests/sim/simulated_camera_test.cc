@@ -48,6 +48,31 @@ TEST(SimulatedCamera, TheSameSeedGivesTheSameFramesAndAnotherSeedOtherNoise) {
   }
 }
 
+TEST(SimulatedCamera, WithoutTheDancerDrawnFramesShowTheHallAndTheTruthIsStillHers) {
+  const auto poses = swaying();
+  CameraOptions o;
+  auto drawn = make_camera(o, poses);
+  o.draw_dancer = false;
+  auto hall = make_camera(o, poses);
+  cv::Mat fd = drawn.allocate_frame(), fh = hall.allocate_frame();
+  FrameTruth td = drawn.allocate_truth(), th = hall.allocate_truth();
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE(drawn.capture(fd, td).ok());
+    ASSERT_TRUE(hall.capture(fh, th).ok());
+    EXPECT_EQ(td.joints2, th.joints2) << "frame " << i;
+    EXPECT_EQ(td.joints3, th.joints3) << "frame " << i;
+    EXPECT_EQ(cv::countNonZero(th.labels), 0) << "frame " << i;
+    // The same sensor noise: the frames differ only where the dancer is (and the blur's pixel
+    // beside her).
+    cv::Mat dancer;
+    cv::dilate(td.labels != 0, dancer, cv::Mat(), cv::Point(-1, -1), 2);
+    ASSERT_GT(cv::countNonZero(dancer), 1000) << "frame " << i;
+    EXPECT_EQ(cv::norm(fd, fh, cv::NORM_INF, dancer == 0), 0) << "frame " << i;
+    EXPECT_GT(cv::norm(fd, fh, cv::NORM_L1, dancer) / cv::countNonZero(dancer), 10)
+        << "frame " << i;
+  }
+}
+
 TEST(SimulatedCamera, Yuv420AndBgrShowTheSamePicture) {
   const auto poses = swaying();
   CameraOptions o;

@@ -181,7 +181,8 @@ void SimulatedCamera::expose(std::int64_t sequence) {
   Magnification magnification;
   to_image(poses_->pose_at(t), ortho, seen, magnification);
   const double scale = options_.height / options_.pose_height;
-  renderer_.render(seen, static_cast<float>(options_.body_height_px * scale), magnification);
+  if (options_.draw_dancer)
+    renderer_.render(seen, static_cast<float>(options_.body_height_px * scale), magnification);
 
   // Sensor: out = clamp(in * gain + noise), in fixed point (12 fractional bits), each row reading
   // the pre-drawn noise from its own random place.

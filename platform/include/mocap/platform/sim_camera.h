@@ -44,6 +44,8 @@ struct SimCameraOptions {
   int height = 480;
   bool yuv420 = false;     // I420 as libcamera gives, else BGR
   std::uint64_t seed = 1;  // the sensor's noise and drift
+  // false: frames of the empty hall, the truth still the dancer's (sim::CameraOptions)
+  bool draw_dancer = true;
 };
 
 struct SimTruth {

@@ -51,6 +51,10 @@ struct CameraOptions {
   // truth's joints2 are what it sees; its joints3 stay the orthographic pose (the decoder's frame
   // at z = 0). Joints nearer than D / 10 are drawn as if at D / 10.
   double pinhole_distance_px = 0;
+  // false: the dancer is not drawn (frames show the empty hall; the truth's joints are still
+  // hers, its labels and visibility empty), for a user that reads only the truth's joints:
+  // drawing is most of a frame's cost.
+  bool draw_dancer = true;
   std::uint64_t seed = 1;  // noise, drift, drops and repeats; the same seed gives the same frames
 };
 
