@@ -42,8 +42,7 @@ int run_board(const mocap::firmware::BoxConfig& config) {
   std::printf("libcamera %s, libgpiod %s\n", platform::libcamera_build_version().c_str(),
               platform::gpiod_library_version().c_str());
   for (const auto& r : firmware::recover_takes(config.output_dir))
-    std::printf("%s take %s%s\n", r.ok ? "recovered" : "could not recover", r.dir.c_str(),
-                r.ok ? "" : (": " + r.error).c_str());
+    std::printf("%s\n", firmware::describe(r).c_str());
   platform::GpiodOptions go;
   go.chip = config.gpio.chip;
   go.record_line = static_cast<unsigned>(config.gpio.record_line);

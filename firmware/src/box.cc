@@ -273,9 +273,13 @@ void Box::perform(Action a, std::int64_t t_ns, const char* reason) {
       break;
     case Action::stop_take: stop_take(reason); break;
     case Action::add_mark:
-      if (pending_mark_count_ < static_cast<int>(pending_marks_.size()))
-        pending_marks_[static_cast<std::size_t>(pending_mark_count_++)] = t_ns;
       leds_.mark_blink_until_ns = t_ns + kLedFlashNs;
+      if (pending_mark_count_ == static_cast<int>(pending_marks_.size())) {
+        ++marks_not_kept_;
+        log("mark not kept: %d marks already wait for the next frame", pending_mark_count_);
+        break;
+      }
+      pending_marks_[static_cast<std::size_t>(pending_mark_count_++)] = t_ns;
       log("mark %lld", static_cast<long long>(++marks_));
       break;
     case Action::ignore_press:
@@ -305,6 +309,7 @@ void Box::start_take(std::int64_t t_ns) {
   take_dropped_start_ = devices_.camera ? devices_.camera->stats().dropped : 0;
   pending_mark_count_ = 0;
   marks_ = 0;
+  marks_not_kept_ = 0;
   leds_.calibrating = config_.calibration.enabled;
   ++stats_.takes;
   log("take started: %s", last_take_dir_.c_str());
@@ -322,12 +327,14 @@ void Box::stop_take(const char* reason) {
                                       {"dropped_frames", dropped},
                                       {"frames_seen", frames},
                                       {"writer_overruns", ws.ring_overruns},
-                                      {"review_video_dropped", ws.video_dropped}});
+                                      {"review_video_dropped", ws.video_dropped},
+                                      {"marks_not_kept", marks_not_kept_}});
   note_calibration();  // a take shorter than the calibration window decides at its end
   recording_ = false;
   leds_.calibrating = false;
-  log("take stopped (%s): %lld frames, %lld dropped", reason, static_cast<long long>(frames),
-      static_cast<long long>(dropped));
+  log("take stopped (%s): %lld frames, %lld dropped, %lld marks (%lld not kept)", reason,
+      static_cast<long long>(frames), static_cast<long long>(dropped),
+      static_cast<long long>(marks_), static_cast<long long>(marks_not_kept_));
 }
 
 void Box::note_calibration() {

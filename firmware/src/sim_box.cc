@@ -72,12 +72,8 @@ int run_sim_box(BoxConfig config, const SimRunOptions& options) {
   }
   if (!options.out_dir.empty()) config.output_dir = options.out_dir;
 
-  for (const auto& r : recover_takes(config.output_dir)) {
-    if (r.ok)
-      std::printf("recovered take %s (%lld frames)\n", r.dir.c_str(), r.frames);
-    else
-      std::printf("could not recover %s: %s\n", r.dir.c_str(), r.error.c_str());
-  }
+  for (const auto& r : recover_takes(config.output_dir))
+    std::printf("%s\n", describe(r).c_str());
 
   platform::SimDancerOptions dancer_options;
   dancer_options.fps = config.camera.fps;

@@ -31,24 +31,6 @@ Result<nlohmann::json> read_take_json(const std::string& dir) {
   return doc;
 }
 
-// The 3D rows of every frame in `rows`, through a pipeline whose take has begun.
-std::vector<Pose3Row> decode(TakePipeline& pipeline, const std::vector<Joints2Row>& rows) {
-  std::vector<Pose3Row> out, chunk(static_cast<std::size_t>(pipeline.max_rows_per_push()));
-  TrackedFrame frame;
-  for (const Joints2Row& r : rows) {
-    frame.joints = r.joints;
-    frame.confidence = r.confidence;
-    const int n = pipeline.push(frame, chunk);
-    out.insert(out.end(), chunk.begin(), chunk.begin() + n);
-  }
-  int n = 0;
-  do {
-    n = pipeline.finish(chunk);
-    out.insert(out.end(), chunk.begin(), chunk.begin() + n);
-  } while (n == static_cast<int>(chunk.size()));
-  return out;
-}
-
 Status write_joints3d(const std::string& dir, BodyKind body, const std::vector<Joints2Row>& rows2,
                       const std::vector<Pose3Row>& rows3) {
   AtomicFile out(dir, kJoints3dCsv, nullptr);
@@ -81,24 +63,20 @@ Result<RedecodeReport> redecode(const std::string& dir, const RedecodeOptions& o
   auto models = load_box_models(*config, /*with_tracker=*/false);
   if (!models) return Error{models.error()};
 
-  auto rows = read_joints2d_csv(dir + "/" + kJoints2dCsv, config->body);
+  auto rows = read_joints2d_rows(dir, config->body);
   if (!rows) return Error{rows.error()};
   if (rows->empty()) return Error{dir + "/" + kJoints2dCsv + ": no frames"};
-  for (std::size_t f = 0; f < rows->size(); ++f)
-    if ((*rows)[f].frame != static_cast<std::int64_t>(f))
-      return Error{dir + "/" + kJoints2dCsv + ": row " + std::to_string(f + 1) + " is frame " +
-                   std::to_string((*rows)[f].frame) + ", not " + std::to_string(f)};
 
   PipelineOptions po = pipeline_options(*config, (*models)->unary_costs);
   po.calibrate = false;
   TakePipeline pipeline(po);
   pipeline.begin_take();
-  decode(pipeline, *rows);  // the first pass, for its final lengths
+  decode_joints2d_rows(pipeline, *rows);  // the first pass, for its final lengths
   RedecodeReport report;
   report.body = config->body;
   report.lengths = pipeline.lengths();
   pipeline.begin_take(report.lengths);
-  const std::vector<Pose3Row> rows3 = decode(pipeline, *rows);
+  const std::vector<Pose3Row> rows3 = decode_joints2d_rows(pipeline, *rows);
   report.frames = static_cast<std::int64_t>(rows3.size());
 
   if (auto s = write_joints3d(dir, config->body, *rows, rows3); !s) return Error{s.error()};
@@ -113,6 +91,35 @@ Result<RedecodeReport> redecode(const std::string& dir, const RedecodeOptions& o
 }
 
 }  // namespace
+
+Result<std::vector<Joints2Row>> read_joints2d_rows(const std::string& dir, BodyKind body) {
+  const std::string path = dir + "/" + kJoints2dCsv;
+  auto rows = read_joints2d_csv(path, body);
+  if (!rows) return Error{rows.error()};
+  for (std::size_t f = 0; f < rows->size(); ++f)
+    if ((*rows)[f].frame != static_cast<std::int64_t>(f))
+      return Error{path + ": row " + std::to_string(f + 1) + " is frame " +
+                   std::to_string((*rows)[f].frame) + ", not " + std::to_string(f)};
+  return rows;
+}
+
+std::vector<Pose3Row> decode_joints2d_rows(TakePipeline& pipeline,
+                                           const std::vector<Joints2Row>& rows) {
+  std::vector<Pose3Row> out, chunk(static_cast<std::size_t>(pipeline.max_rows_per_push()));
+  TrackedFrame frame;
+  for (const Joints2Row& r : rows) {
+    frame.joints = r.joints;
+    frame.confidence = r.confidence;
+    const int n = pipeline.push(frame, chunk);
+    out.insert(out.end(), chunk.begin(), chunk.begin() + n);
+  }
+  int n = 0;
+  do {
+    n = pipeline.finish(chunk);
+    out.insert(out.end(), chunk.begin(), chunk.begin() + n);
+  } while (n == static_cast<int>(chunk.size()));
+  return out;
+}
 
 Result<RedecodeReport> redecode_take(const std::string& dir, const RedecodeOptions& options) {
   // take.json comes from disk: a field of the wrong type is an error, not a crash.

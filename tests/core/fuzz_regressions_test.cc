@@ -91,4 +91,14 @@ TEST(FuzzRegressions, AnOperatorWithMoreInputsThanItTakesIsRefused) {
   EXPECT_EQ(logistic.error(), "operator 1: LOGISTIC takes 1 input, not 2");
 }
 
+// tests/fixtures/fuzz/tflite/reshape_to_a_computed_shape.tflite: RESHAPEs whose new shape (input
+// 1) is the input or another operator's output. The engine takes a reshape's shape as numbers, so
+// the operator computing it wrote a value nobody read: XNNPACK gave it no memory and asserted
+// setting up that operator (an abort in the CI smoke run).
+TEST(FuzzRegressions, AReshapeToAComputedShapeIsRefused) {
+  auto graph = mocap::keypoints::read_tflite(read_fixture("tflite/reshape_to_a_computed_shape.tflite"));
+  ASSERT_FALSE(graph.ok());
+  EXPECT_EQ(graph.error(), "operator 0: RESHAPE's new shape (input 1) is not an int32 constant");
+}
+
 }  // namespace

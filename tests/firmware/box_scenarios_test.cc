@@ -1,6 +1,8 @@
 // End to end on the simulated platform: mocapbox runs scenarios (simulated time, seconds each)
 // and the takes on disk are checked: markers, recovery after a kill, disk full, camera loss,
 // bouncing buttons, dropped frames, a stalled camera, a bad config.
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "box_test_support.h"
@@ -139,11 +141,13 @@ TEST(BoxScenario, KillHalfwayLeavesATakeTheNextStartRecovers) {
   EXPECT_TRUE(take_json(t[0])["complete"].get<bool>());
   EXPECT_FALSE(take_json(t[1])["complete"].get<bool>());
   EXPECT_FALSE(std::filesystem::exists(t[1] / "take.bvh"));
+  const std::string rows3_before = read_text(t[1] / "joints3d.csv");
 
   // The next start (a short scenario with no presses) recovers the cut-off take.
   const auto again = run_scenario(dir, scenario(0.5, json::array()), config_arg(dir));
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_NE(again.out.find("recovered take"), std::string::npos) << again.out;
+  EXPECT_NE(again.out.find("decoded now)"), std::string::npos) << again.out;
   t = takes(dir);
   ASSERT_EQ(t.size(), 2u);
   EXPECT_EQ(read_text(t[0] / "take.json"), first_before);
@@ -157,7 +161,19 @@ TEST(BoxScenario, KillHalfwayLeavesATakeTheNextStartRecovers) {
   // lockstep: every frame up to the last flush is there.
   EXPECT_GE(k["frames"].get<int>(), 75);
   EXPECT_LE(k["frames"].get<int>(), 91);
-  EXPECT_GE(k["frames_3d"].get<int>(), k["frames"].get<int>() - 10 - 1);
+  // The frames inside the decoder's lag at the kill are decoded now; the rows recorded stay.
+  EXPECT_EQ(k["frames_3d"], k["frames"]);
+  const std::string recorded = rows3_before.substr(0, rows3_before.rfind('\n') + 1);
+  EXPECT_EQ(read_text(t[1] / "joints3d.csv").rfind(recorded, 0), 0u);
+  const auto rows3 = read_joints3d_csv((t[1] / "joints3d.csv").string(), BodyKind::full);
+  ASSERT_TRUE(rows3.ok()) << rows3.error();
+  const auto first_new =
+      static_cast<std::size_t>(std::count(recorded.begin(), recorded.end(), '\n') - 1);
+  ASSERT_GT(first_new, 0u);
+  ASSERT_LT(first_new, rows3->size());
+  for (std::size_t j = 0; j < kJointCount; ++j)  // no jump where the decoded rows begin
+    EXPECT_LT(((*rows3)[first_new].joints[j] - (*rows3)[first_new - 1].joints[j]).norm(), 0.1)
+        << "joint " << j;
   EXPECT_LT(max_bvh_error_m(t[1]), 0.001);
   // Recovery happens once: a third start changes nothing.
   const std::string recovered = read_text(t[1] / "take.json");
@@ -327,6 +343,34 @@ TEST(BoxScenario, DroppedFramesAndAStalledCameraAreCountedAndBlinkFault) {
   EXPECT_EQ(j["dropped_frames"], 5 + 30);
   EXPECT_EQ(j["frames"], 150 - 35);
   EXPECT_EQ(j["stop_reason"], "record_button");
+}
+
+TEST(BoxScenario, MarksBeyondThoseThatCanWaitForAFrameAreCountedNotLostSilently) {
+  // 300 presses (40 ms down, 40 ms up: past the 30 ms debounce) while the camera stalls for 26 s:
+  // 256 wait for the first frame after it.
+  const auto dir = scratch_dir();
+  json events = json::array();
+  click(events, 1.0, "record");
+  for (int i = 0; i < 300; ++i) {
+    events.push_back(press(2.5 + 0.08 * i, "mark"));
+    events.push_back(release(2.54 + 0.08 * i, "mark"));
+  }
+  click(events, 29.5, "record");
+  const json faults = json::array({{{"t", 2.0}, {"kind", "camera_stall"}, {"seconds", 26.0}}});
+  const auto r = run_scenario(dir, scenario(30, events, faults), config_arg(dir));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("mark 256\n"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("mark 257"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("mark not kept: 256 marks already wait for the next frame"),
+            std::string::npos);
+  EXPECT_NE(r.out.find("256 marks (44 not kept)"), std::string::npos) << r.out;
+  const auto t = takes(dir);
+  ASSERT_EQ(t.size(), 1u);
+  const json j = take_json(t[0]);
+  EXPECT_EQ(j["marks_not_kept"], 44);
+  ASSERT_EQ(j["markers"].size(), 256u);
+  // All on the first frame after the stall.
+  EXPECT_EQ(j["markers"][0]["frame"], j["markers"][255]["frame"]);
 }
 
 TEST(BoxScenario, HoldingRecordShutsTheBoxDownFinishingTheTake) {

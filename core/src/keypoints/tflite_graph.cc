@@ -494,6 +494,16 @@ std::pair<std::size_t, std::size_t> input_count(OpKind kind) {
   return {0, 0};
 }
 
+// The operators whose input 1 is a parameter, not data: what it is.
+const char* parameter_name(OpKind kind) {
+  switch (kind) {
+    case OpKind::reshape: return "new shape";
+    case OpKind::resize_bilinear: return "size";
+    case OpKind::pad: return "paddings";
+    default: return nullptr;
+  }
+}
+
 const char* builtin_name(int code) {
   switch (code) {
     case 9: return "FULLY_CONNECTED";
@@ -633,6 +643,13 @@ Result<Graph> read_tflite(std::span<const std::uint8_t> bytes) {
                    (most > least ? (most > 64 ? " or more" : " or " + std::to_string(most)) : std::string()) +
                    (most == 1 ? " input" : " inputs") + ", not " + std::to_string(in.size())};
     if (result.constant()) return Error{where + "writes into a constant tensor"};
+    // A new shape, a size, paddings: the engine is given numbers from the file, not a tensor, so
+    // a computed one would be a value nobody reads (XNNPACK gives it no memory and asserts).
+    if (const char* parameter = parameter_name(op.kind); parameter && in.size() > 1 && in[1] >= 0) {
+      const GraphTensor& p = g.tensors[static_cast<std::size_t>(in[1])];
+      if (p.type != ElementType::int32 || !p.constant())
+        return Error{where + op_name(op.kind) + "'s " + parameter + " (input 1) is not an int32 constant"};
+    }
     // Everything but shapes and paddings must be fp32 by now (fp16 only ever feeds a DEQUANTIZE).
     for (std::size_t i = 0; i < in.size(); ++i) {
       if (in[i] < 0) continue;

@@ -116,6 +116,7 @@ class Box {
   std::array<std::int64_t, 256> pending_marks_{};  // press times waiting for their frame
   int pending_mark_count_ = 0;
   std::int64_t marks_ = 0;
+  std::int64_t marks_not_kept_ = 0;  // presses beyond pending_marks_ (a camera stalled for long)
   std::int64_t takes_closed_seen_ = 0;
 
   std::int64_t start_ns_ = 0;

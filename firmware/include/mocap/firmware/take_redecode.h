@@ -16,10 +16,13 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "mocap/core/body_model.h"
 #include "mocap/core/frame_geometry.h"
 #include "mocap/core/result.h"
+#include "mocap/firmware/take_files.h"
+#include "mocap/firmware/take_pipeline.h"
 
 namespace mocap::firmware {
 
@@ -39,5 +42,12 @@ struct RedecodeReport {
 // known from the first frame already); joints2d.csv missing or with a bad row; the prior; the
 // disk refusing a file.
 Result<RedecodeReport> redecode_take(const std::string& dir, const RedecodeOptions& options);
+
+// The take's joints2d.csv, every row's frame its row number. Errors name the file and the row.
+Result<std::vector<Joints2Row>> read_joints2d_rows(const std::string& dir, BodyKind body);
+// The 3D rows of every frame in `rows` (frame order), through a pipeline whose take has begun.
+// Without image evidence or face sizes: they are not on disk.
+std::vector<Pose3Row> decode_joints2d_rows(TakePipeline& pipeline,
+                                           const std::vector<Joints2Row>& rows);
 
 }  // namespace mocap::firmware
