@@ -63,8 +63,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   // Recovered: take.json says so, and the next start leaves the take alone.
-  const auto doc = nlohmann::json::parse(read_text(take / mocap::firmware::kTakeJson), nullptr,
-                                         false);
+  const auto doc =
+      nlohmann::json::parse(read_text(take / mocap::firmware::kTakeJson), nullptr, false);
   if (doc.is_discarded() || !doc.is_object() || doc.value("complete", false) != true ||
       doc.value("recovered", false) != true)
     std::abort();

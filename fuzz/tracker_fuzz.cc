@@ -91,7 +91,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   tr::ImageView view;
   const int f = data[0] % 4;
-  view.format = f < 3 ? static_cast<tr::PixelFormat>(f) : static_cast<tr::PixelFormat>(3 + data[0] / 4);
+  view.format =
+      f < 3 ? static_cast<tr::PixelFormat>(f) : static_cast<tr::PixelFormat>(3 + data[0] / 4);
   view.width = (flags & 8U) ? data[4] : config.width;
   view.height = (flags & 8U) ? data[5] : config.height;
   const int slack0 = static_cast<std::int8_t>(data[6]);

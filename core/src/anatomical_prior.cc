@@ -103,8 +103,16 @@ namespace {
 // The parts of the anatomical cost: each reads a few links' signs (so the decoder's candidates
 // can be served from per-frame tables) and belongs to one term.
 enum class Part : std::uint8_t {
-  head, lean, facing, left_elbow, right_elbow, left_forearm_torso, right_forearm_torso,
-  left_knee, right_knee, shanks,
+  head,
+  lean,
+  facing,
+  left_elbow,
+  right_elbow,
+  left_forearm_torso,
+  right_forearm_torso,
+  left_knee,
+  right_knee,
+  shanks,
 };
 constexpr int kUpperParts = 7, kFullParts = 10;
 constexpr std::array<AnatomyTerm, kFullParts> kPartTerm{
@@ -155,7 +163,8 @@ float elbow(const Joints3& p, Joint s, Joint e, Joint w) {
 float knee(const Joints3& p, Joint hip, Joint k, Joint ankle) {
   BodyFrame h;
   float back = 0, carry = 0;
-  if (!pelvis_frame(p, h) || !bent_back(h, at(p, k) - at(p, hip), at(p, ankle) - at(p, k), back, carry))
+  if (!pelvis_frame(p, h) ||
+      !bent_back(h, at(p, k) - at(p, hip), at(p, ankle) - at(p, k), back, carry))
     return 0.0f;
   return tail(-back - kKneeForwardFree, kKneeForwardScale);
 }
@@ -194,10 +203,12 @@ float part_cost(Part part, const Joints3& p, float h) {
       return trunk_frame(p, t) ? tail(t.forward.y() - kLeanBackFree, kLeanBackScale) : 0.0f;
     case Part::facing:
       return trunk_frame(p, t) ? tail(kFacingMinCos - t.forward.z(), kFacingScale) : 0.0f;
-    case Part::left_elbow: return elbow(p, Joint::left_shoulder, Joint::left_elbow, Joint::left_wrist);
+    case Part::left_elbow:
+      return elbow(p, Joint::left_shoulder, Joint::left_elbow, Joint::left_wrist);
     case Part::right_elbow:
       return elbow(p, Joint::right_shoulder, Joint::right_elbow, Joint::right_wrist);
-    case Part::left_forearm_torso: return forearm_vs_torso(p, Joint::left_elbow, Joint::left_wrist, h);
+    case Part::left_forearm_torso:
+      return forearm_vs_torso(p, Joint::left_elbow, Joint::left_wrist, h);
     case Part::right_forearm_torso:
       return forearm_vs_torso(p, Joint::right_elbow, Joint::right_wrist, h);
     case Part::left_knee: return knee(p, Joint::left_hip, Joint::left_knee, Joint::left_ankle);

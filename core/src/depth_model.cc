@@ -34,8 +34,7 @@ void DepthSmoother::reset() {
   for (State& s : carried_) s = State{};
 }
 
-LinkDepth DepthSmoother::smooth_link(std::span<const LinkDepthObservation> obs, int frames,
-                                     int l) {
+LinkDepth DepthSmoother::smooth_link(std::span<const LinkDepthObservation> obs, int frames, int l) {
   const auto at = [&](int f) -> const LinkDepthObservation& {
     return obs[static_cast<std::size_t>(f * links_ + l)];
   };
@@ -97,8 +96,8 @@ LinkDepth DepthSmoother::smooth_link(std::span<const LinkDepthObservation> obs, 
       if (use && lin != 0.0f) {
         const LinkDepthObservation& o = at(f);
         const float h = 2.0f * lin;
-        const float r = 4.0f * (o.seen_px * o.seen_px + o.length_px * o.length_px) *
-                        sigma_l * sigma_l;
+        const float r =
+            4.0f * (o.seen_px * o.seen_px + o.length_px * o.length_px) * sigma_l * sigma_l;
         const float y = squared(f) + lin * lin;  // pseudo-measurement of h * dz
         const float s = h * h * p(0, 0) + r;
         const Eigen::Vector2f k = p.col(0) * (h / s);

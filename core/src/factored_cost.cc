@@ -13,7 +13,8 @@ FactoredTables::FactoredTables(std::span<const std::uint16_t> part_links, BodyKi
     for (int l = 0; l < kMaxLinks; ++l) {
       if (!(part_links[static_cast<std::size_t>(p)] >> l & 1U)) continue;
       MOCAP_CHECK(n < kMaxPartLinks, "a part reads too many links");
-      links_[static_cast<std::size_t>(p)][static_cast<std::size_t>(n++)] = static_cast<std::int8_t>(l);
+      links_[static_cast<std::size_t>(p)][static_cast<std::size_t>(n++)] =
+          static_cast<std::int8_t>(l);
     }
     link_count_[static_cast<std::size_t>(p)] = n;
   }

@@ -80,7 +80,7 @@ struct Transition {
   // Links entering the plane beyond max_flips_per_transition (with re-acquisition): their sign
   // before the plane is forgotten, so a predecessor of either sign joins at no cost.
   std::uint16_t forgotten = 0;
-  int count = 0;           // |V|
+  int count = 0;                                  // |V|
   std::array<std::int8_t, kMaxVariable> links{};  // V, in increasing link order
   // Subset index -> flip bits, for every subset of V.
   std::array<FlipMask, 1 << kMaxVariable> bits{};
@@ -184,7 +184,7 @@ struct FlipDecoder::Impl {
   std::vector<std::int64_t> reach_keys;  // reach_key: cost and node, kNone for none
   std::vector<float> reach_cost;         // the cost of each key, as the search adds it up
   std::int64_t reacquire_step = 0;       // reach_key::step(reacquire_nats)
-  std::vector<std::int32_t> trace;  // confidence: current ancestor of each candidate
+  std::vector<std::int32_t> trace;       // confidence: current ancestor of each candidate
   std::vector<float> trace_cost;
   // Continuous depth: the smoother and its window of observations along the best path.
   DepthSmoother depth;
@@ -315,8 +315,8 @@ void FlipDecoder::Impl::choose_transition(const Layer& prev, Layer& cur) {
   for (int l = 0; l < links; ++l) {
     if (!(t.same >> l & 1U)) continue;
     const float length = lengths.lengths().px[l];
-    const float reach = config.max_angular_speed * dt * length +
-                        2.0f * std::sqrt(2.0f * length * config.noise_px);
+    const float reach =
+        config.max_angular_speed * dt * length + 2.0f * std::sqrt(2.0f * length * config.noise_px);
     const float through = prev.g.dz[l] + cur.g.dz[l];
     if (through <= reach) flippable[nf++] = {through, l};
   }
@@ -358,8 +358,10 @@ void FlipDecoder::Impl::choose_transition(const Layer& prev, Layer& cur) {
     int shift = 0, width = 0;
     for (int i = 0; i < t.count; ++i) {
       const int l = t.links[i];
-      if (l < spans[b].first) ++shift;
-      else if (l < spans[b].first + spans[b].count) ++width;
+      if (l < spans[b].first)
+        ++shift;
+      else if (l < spans[b].first + spans[b].count)
+        ++width;
     }
     t.shift[b] = shift;
     t.width[b] = width;
@@ -367,8 +369,8 @@ void FlipDecoder::Impl::choose_transition(const Layer& prev, Layer& cur) {
 }
 
 // One branch's share of the cost of poses masks[0..count) (oldest first) in layers[0..count).
-float FlipDecoder::Impl::branch_window_cost(int b, const Layer* const ls[3], const FlipMask masks[3],
-                                            int count) const {
+float FlipDecoder::Impl::branch_window_cost(int b, const Layer* const ls[3],
+                                            const FlipMask masks[3], int count) const {
   const BranchSpan span = spans[b];
   if (span.count == 0 || count < order + 1) return 0.0f;  // no history yet for this cost
   std::array<std::array<Eigen::Vector3f, kMaxBranchLinks>, 3> vec;
@@ -381,8 +383,8 @@ float FlipDecoder::Impl::branch_window_cost(int b, const Layer* const ls[3], con
   for (int f = 0; f < count; ++f) {
     for (int i = 0; i < span.count; ++i) {
       const int l = span.first + i;
-      vec[f][i] = Eigen::Vector3f(ls[f]->g.d2[l].x(), ls[f]->g.d2[l].y(),
-                                  signed_dz(ls[f]->g, masks[f], l));
+      vec[f][i] =
+          Eigen::Vector3f(ls[f]->g.d2[l].x(), ls[f]->g.d2[l].y(), signed_dz(ls[f]->g, masks[f], l));
     }
     w.frames[f] = vec[f].data();
   }
@@ -582,7 +584,8 @@ void FlipDecoder::Impl::score_fast(Layer& cur) {
   for (int p = 0; p < cur.poses; ++p) {
     const FlipMask mask = cur.masks[p];
     for (int b = 0; b < kBranchCount; ++b) {
-      const auto mb = static_cast<std::size_t>((mask >> spans[b].first) & ((1 << spans[b].count) - 1));
+      const auto mb =
+          static_cast<std::size_t>((mask >> spans[b].first) & ((1 << spans[b].count) - 1));
       pose_rows[b] = tables[b].data() + mb * width * inner;
     }
     // First order: one node per pose, best over every subset. Second order: one node per subset.
@@ -683,10 +686,17 @@ void FlipDecoder::Impl::score_exhaustive(Layer& cur) {
     const Layer* ls[3];
     FlipMask ms[3];
     if (order == 1) {
-      ls[0] = &prev; ls[1] = &cur; ms[0] = named; ms[1] = mask;
+      ls[0] = &prev;
+      ls[1] = &cur;
+      ms[0] = named;
+      ms[1] = mask;
     } else {
-      ls[0] = p2; ls[1] = &prev; ls[2] = &cur;
-      ms[0] = count ? pred_mask(prev, named, sp) : 0; ms[1] = named; ms[2] = mask;
+      ls[0] = p2;
+      ls[1] = &prev;
+      ls[2] = &cur;
+      ms[0] = count ? pred_mask(prev, named, sp) : 0;
+      ms[1] = named;
+      ms[2] = mask;
     }
     for (int b : branches)
       if (b >= 0) t += branch_window_cost(b, ls, ms, count);
@@ -833,8 +843,8 @@ void FlipDecoder::Impl::finalize(std::int64_t newest, std::int64_t frame, PoseEs
         o.seen_px = L.g.d2[l].norm();
         o.length_px = len.px[l];
         o.sign = !(L.g.two_state_mask >> l & 1U) ? std::int8_t{0}
-                 : (m >> l & 1U)                  ? std::int8_t{1}
-                                                  : std::int8_t{-1};
+                 : (m >> l & 1U)                 ? std::int8_t{1}
+                                                 : std::int8_t{-1};
       }
     }
     depth.finalize(depth_obs, window, depth_out);

@@ -21,11 +21,22 @@ constexpr std::array<std::array<int, 2>, 6> kPairs{{{link::left_clavicle, link::
 // Lower bounds on each link's share of its anthropometric length. Where skeletons (and later the
 // tracker) put the head, shoulder and hip points varies a lot: a head point can sit anywhere from
 // the top of the head down to just above the neck (Bandai-Namco's head end is 8 cm up), and hip
-// joint centres lie well inside Winter's external hip breadth. Limbs are bounded by kMinLengthRatio.
-constexpr std::array<float, kMaxLinks> kMinShare{0.2f, 0.5f, kMinLengthRatio, kMinLengthRatio,
-                                                 0.5f, kMinLengthRatio, kMinLengthRatio,
-                                                 kMinLengthRatio, 0.3f, 0.3f, kMinLengthRatio,
-                                                 kMinLengthRatio, kMinLengthRatio, kMinLengthRatio};
+// joint centres lie well inside Winter's external hip breadth. Limbs are bounded by
+// kMinLengthRatio.
+constexpr std::array<float, kMaxLinks> kMinShare{0.2f,
+                                                 0.5f,
+                                                 kMinLengthRatio,
+                                                 kMinLengthRatio,
+                                                 0.5f,
+                                                 kMinLengthRatio,
+                                                 kMinLengthRatio,
+                                                 kMinLengthRatio,
+                                                 0.3f,
+                                                 0.3f,
+                                                 kMinLengthRatio,
+                                                 kMinLengthRatio,
+                                                 kMinLengthRatio,
+                                                 kMinLengthRatio};
 
 }  // namespace
 

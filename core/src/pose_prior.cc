@@ -109,8 +109,8 @@ bool prior_term_direction(const Joints3& p, BodyKind body, int term, Vec3& out) 
   using namespace link;
   if (term < 0 || term >= link_count(body)) return false;
   const Vec3 up = at(p, Joint::neck) - at(p, Joint::waist);
-  const bool legs = term == left_thigh || term == right_thigh || term == left_shank ||
-                    term == right_shank;
+  const bool legs =
+      term == left_thigh || term == right_thigh || term == left_shank || term == right_shank;
   BodyFrame f;
   if (legs ? !make_body_frame(at(p, Joint::left_hip) - at(p, Joint::right_hip), up, f)
            : !make_body_frame(at(p, Joint::left_shoulder) - at(p, Joint::right_shoulder), up, f))
@@ -214,8 +214,8 @@ PosePriorCost::PosePriorCost(const PosePrior& prior, BodyKind body, float weight
     : prior_(&prior),
       body_(body),
       weight_(weight),
-      tables_(std::span(all_term_links()).first(static_cast<std::size_t>(link_count(body))),
-              body) {}
+      tables_(std::span(all_term_links()).first(static_cast<std::size_t>(link_count(body))), body) {
+}
 
 void PosePriorCost::fill(const FrameGeometry& g) const {
   tables_.fill(g, [&](int term, const Joints3& p) {
@@ -275,7 +275,8 @@ Result<PosePrior> PosePrior::parse(std::span<const std::uint8_t> bytes) {
     return Error{"pose prior: corrupt header (reserved field is " + std::to_string(reserved) +
                  ", expected 0)"};
   CubeMap cube{static_cast<int>(n)};
-  const std::size_t values = static_cast<std::size_t>(terms) * static_cast<std::size_t>(cube.bins());
+  const std::size_t values =
+      static_cast<std::size_t>(terms) * static_cast<std::size_t>(cube.bins());
   const std::size_t expected = kHeaderBytes + 4 * values + 8;
   if (bytes.size() < expected)
     return Error{"pose prior: truncated (" + std::to_string(bytes.size()) + " bytes, expected " +
@@ -337,8 +338,8 @@ Result<PosePrior> PosePriorTrainer::build() const {
       double density = 0;
       for (int s = 0; s < bins; ++s) {
         if (c[s] == 0.0) continue;
-        const double dot = centres[static_cast<std::size_t>(b)].dot(
-            centres[static_cast<std::size_t>(s)]);
+        const double dot =
+            centres[static_cast<std::size_t>(b)].dot(centres[static_cast<std::size_t>(s)]);
         density += c[s] * std::exp(kappa * (dot - 1.0));
       }
       density *= norm / n;

@@ -91,7 +91,8 @@ int Box::run() {
   const bool set_up = devices_.setup_error.empty() && devices_.joints;
   if (!set_up) {
     machine_.setup_failed();
-    log("setup error: %s", devices_.setup_error.empty() ? "no joints source" : devices_.setup_error.c_str());
+    log("setup error: %s",
+        devices_.setup_error.empty() ? "no joints source" : devices_.setup_error.c_str());
   } else if (!devices_.camera) {
     machine_.camera_lost();
     log("camera error: %s", devices_.camera_error.c_str());
@@ -285,7 +286,7 @@ void Box::perform(Action a, std::int64_t t_ns, const char* reason) {
     case Action::ignore_press:
       leds_.ignored_blink_until_ns = t_ns + kLedFlashNs;
       // MARK when not recording; RECORD only when there is no camera to record from.
-      log(std::strcmp(reason, "mark") == 0      ? "mark ignored (not recording)"
+      log(std::strcmp(reason, "mark") == 0        ? "mark ignored (not recording)"
           : machine_.fault() == FaultCause::setup ? "record ignored (setup error)"
                                                   : "record ignored (no camera)");
       break;

@@ -37,7 +37,8 @@ std::string data_file_path(const std::string& configured, const std::string& rel
 }
 
 std::string models_dir(const BoxConfig& config) {
-  return config.keypoints.models_dir.empty() ? data_file_path("", "models") : config.keypoints.models_dir;
+  return config.keypoints.models_dir.empty() ? data_file_path("", "models")
+                                             : config.keypoints.models_dir;
 }
 
 Result<std::unique_ptr<BoxModels>> load_box_models(const BoxConfig& config, bool with_tracker) {

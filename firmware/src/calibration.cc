@@ -104,8 +104,9 @@ Calibration calibrate(std::span<const Joints2> window, BodyKind body, double dan
   Joints2 centre{};
   for (int j = 0; j < joints; ++j) {
     const auto jj = static_cast<Joint>(j);
-    centre[static_cast<std::size_t>(j)] = {pose_values([&](const Joints2& p) { return at(p, jj).x(); }),
-                                           pose_values([&](const Joints2& p) { return at(p, jj).y(); })};
+    centre[static_cast<std::size_t>(j)] = {
+        pose_values([&](const Joints2& p) { return at(p, jj).x(); }),
+        pose_values([&](const Joints2& p) { return at(p, jj).y(); })};
   }
   int held = 0, first = -1;
   for (int f = 0; f < n; ++f) {

@@ -151,7 +151,9 @@ void read_keypoints(const json& j, KeypointsConfig& k, std::string* error) {
 
 }  // namespace
 
-std::string_view tracker_name(TrackerKind kind) { return kind == TrackerKind::skin ? "skin" : "network"; }
+std::string_view tracker_name(TrackerKind kind) {
+  return kind == TrackerKind::skin ? "skin" : "network";
+}
 
 int keypoint_threads(const KeypointsConfig& k) {
   if (k.threads > 0) return k.threads;

@@ -6,7 +6,8 @@
 
 namespace mocap::firmware {
 
-Result<std::unique_ptr<JointsSource>> make_joints_source(const BoxConfig& config, BoxModels& models) {
+Result<std::unique_ptr<JointsSource>> make_joints_source(const BoxConfig& config,
+                                                         BoxModels& models) {
   if (config.tracker == TrackerKind::skin) {
     if (!models.skin) return Error{"the skin tracker's colour model is not loaded"};
     auto s = SkinJointsSource::create(config, *models.skin);
@@ -14,7 +15,8 @@ Result<std::unique_ptr<JointsSource>> make_joints_source(const BoxConfig& config
     return std::unique_ptr<JointsSource>(std::move(*s));
   }
   if (!models.detector || !models.landmarks) return Error{"the pose networks are not loaded"};
-  auto s = NetworkJointsSource::create(config, std::move(*models.detector), std::move(*models.landmarks));
+  auto s = NetworkJointsSource::create(config, std::move(*models.detector),
+                                       std::move(*models.landmarks));
   models.detector.reset();
   models.landmarks.reset();
   if (!s) return Error{models.landmarks_path + ": " + s.error()};

@@ -1,13 +1,13 @@
 // Loading and checking the pose networks' files (see model_files.h).
 #include "mocap/firmware/model_files.h"
 
-#include <openssl/evp.h>
-
 #include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <sstream>
 #include <vector>
+
+#include <openssl/evp.h>
 
 namespace mocap::firmware {
 namespace {
@@ -29,12 +29,15 @@ Result<std::string> listed_checksum(const std::string& list_path, const std::str
 
 }  // namespace
 
-std::string landmark_model_file(const std::string& model) { return "pose_landmark_" + model + ".tflite"; }
+std::string landmark_model_file(const std::string& model) {
+  return "pose_landmark_" + model + ".tflite";
+}
 
 std::string sha256_hex(std::span<const std::uint8_t> bytes) {
   unsigned char digest[EVP_MAX_MD_SIZE];
   unsigned int length = 0;
-  if (EVP_Digest(bytes.data(), bytes.size(), digest, &length, EVP_sha256(), nullptr) != 1) return "";
+  if (EVP_Digest(bytes.data(), bytes.size(), digest, &length, EVP_sha256(), nullptr) != 1)
+    return "";
   std::string hex;
   char two[3];
   for (unsigned int i = 0; i < length; ++i) {
@@ -47,8 +50,10 @@ std::string sha256_hex(std::span<const std::uint8_t> bytes) {
 Result<keypoints::Graph> load_model_file(const std::string& dir, const std::string& name) {
   const std::string path = dir + "/" + name;
   std::ifstream in(path, std::ios::binary);
-  if (!in) return Error{path + ": cannot read the pose network (missing? set keypoints.models_dir)"};
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in)
+    return Error{path + ": cannot read the pose network (missing? set keypoints.models_dir)"};
+  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                                  std::istreambuf_iterator<char>());
   if (in.bad()) return Error{path + ": read error"};
   if (bytes.empty()) return Error{path + ": the pose network file is empty"};
   auto expected = listed_checksum(dir + "/" + kChecksumFile, name);

@@ -25,18 +25,17 @@ tracking::SmootherOptions network_smoother_options(BodyKind body, int lag) {
   return o;
 }
 
-Result<std::unique_ptr<NetworkJointsSource>> NetworkJointsSource::create(const BoxConfig& config,
-                                                                         keypoints::Graph detector,
-                                                                         keypoints::Graph landmarks) {
-  auto tracker = keypoints::KeypointTracker::create(keypoint_tracker_config(config), std::move(detector),
-                                                    std::move(landmarks));
+Result<std::unique_ptr<NetworkJointsSource>> NetworkJointsSource::create(
+    const BoxConfig& config, keypoints::Graph detector, keypoints::Graph landmarks) {
+  auto tracker = keypoints::KeypointTracker::create(keypoint_tracker_config(config),
+                                                    std::move(detector), std::move(landmarks));
   if (!tracker) return Error{tracker.error()};
   return std::unique_ptr<NetworkJointsSource>(
       new NetworkJointsSource(std::move(*tracker), config.body, config.decoder.lag));
 }
 
-NetworkJointsSource::NetworkJointsSource(std::unique_ptr<keypoints::KeypointTracker> tracker, BodyKind body,
-                                         int lag)
+NetworkJointsSource::NetworkJointsSource(std::unique_ptr<keypoints::KeypointTracker> tracker,
+                                         BodyKind body, int lag)
     : SmoothedJointsSource(network_smoother_options(body, lag)), tracker_(std::move(tracker)) {}
 
 Status NetworkJointsSource::track(const platform::FrameView& frame, tracking::TrackedFrame& raw) {

@@ -39,7 +39,8 @@ Result<long long> decode_missing_3d_rows(const std::filesystem::path& dir,
   if (!rows) return Error{rows.error()};
   if (static_cast<std::int64_t>(rows->size()) <= have) return 0;
   // Rows the box wrote lie in or near the image; others are not from a tracker.
-  const float bound = 16.0f * static_cast<float>(std::max(config->camera.width, config->camera.height));
+  const float bound =
+      16.0f * static_cast<float>(std::max(config->camera.width, config->camera.height));
   for (const Joints2Row& r : *rows)
     for (const auto& p : r.joints)
       if (!(p.cwiseAbs().maxCoeff() <= bound))
@@ -101,8 +102,7 @@ std::vector<RecoveredTake> recover_takes(const std::string& output_dir) {
     }
     const auto complete = doc.find("complete");
     if (complete != doc.end() && !complete->is_boolean()) {  // ours is true or false: not ours
-      out.push_back(
-          not_recovered(dir, json_path.string() + ": \"complete\" is not true or false"));
+      out.push_back(not_recovered(dir, json_path.string() + ": \"complete\" is not true or false"));
       continue;
     }
     if (complete != doc.end() && complete->get<bool>()) continue;
@@ -113,8 +113,10 @@ std::vector<RecoveredTake> recover_takes(const std::string& output_dir) {
     // A take.json from disk: a field of the wrong type is a reason, not a crash.
     try {
       auto decoded = decode_missing_3d_rows(dir, doc);
-      if (decoded) r.frames_3d_decoded = *decoded;
-      else r.not_decoded = decoded.error();
+      if (decoded)
+        r.frames_3d_decoded = *decoded;
+      else
+        r.not_decoded = decoded.error();
     } catch (const nlohmann::json::exception& e) {
       r.not_decoded = std::string("take.json: ") + e.what();
     }

@@ -72,8 +72,7 @@ int run_sim_box(BoxConfig config, const SimRunOptions& options) {
   }
   if (!options.out_dir.empty()) config.output_dir = options.out_dir;
 
-  for (const auto& r : recover_takes(config.output_dir))
-    std::printf("%s\n", describe(r).c_str());
+  for (const auto& r : recover_takes(config.output_dir)) std::printf("%s\n", describe(r).c_str());
 
   platform::SimDancerOptions dancer_options;
   dancer_options.fps = config.camera.fps;
@@ -154,7 +153,8 @@ int run_sim_box(BoxConfig config, const SimRunOptions& options) {
     setup_error = made.error();
   } else {
     joints = std::move(*made);
-    // As a box does at start-up: the skin tracker learns the empty hall, before the dancer steps in.
+    // As a box does at start-up: the skin tracker learns the empty hall, before the dancer steps
+    // in.
     if (auto* skin = dynamic_cast<SkinJointsSource*>(joints.get())) {
       auto empty = camera.empty_hall();
       if (!empty) {
@@ -219,7 +219,9 @@ int run_sim_box(BoxConfig config, const SimRunOptions& options) {
   devices.clock = &clock;
   devices.setup_error = setup_error;
   if (!setup_error.empty())  // nothing paces the loop but simulated time
-    hooks.wait_without_camera = [&clock](std::int64_t ns) { clock.advance_to(clock.now_ns() + ns); };
+    hooks.wait_without_camera = [&clock](std::int64_t ns) {
+      clock.advance_to(clock.now_ns() + ns);
+    };
   std::unique_ptr<TruthTap> tap;
   if (options.on_camera_frame && joints)
     tap = std::make_unique<TruthTap>(*joints, camera, options.on_camera_frame);

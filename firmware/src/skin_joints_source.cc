@@ -16,7 +16,7 @@ Result<std::unique_ptr<SkinJointsSource>> SkinJointsSource::create(
 }
 
 SkinJointsSource::SkinJointsSource(std::unique_ptr<tracking::Tracker> tracker, BodyKind body,
-                                         int lag)
+                                   int lag)
     : SmoothedJointsSource({body, lag}), tracker_(std::move(tracker)) {}
 
 Status SkinJointsSource::learn_background(const platform::FrameView& empty_hall) {

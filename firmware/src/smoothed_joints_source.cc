@@ -1,4 +1,5 @@
-// A 2D tracker and the fixed-lag smoother as the box's joints source (see smoothed_joints_source.h).
+// A 2D tracker and the fixed-lag smoother as the box's joints source (see
+// smoothed_joints_source.h).
 #include "mocap/firmware/smoothed_joints_source.h"
 
 namespace mocap::firmware {
@@ -20,7 +21,8 @@ SmoothedJointsSource::SmoothedJointsSource(const tracking::SmootherOptions& smoo
     : smoother_(smoother), ids_(static_cast<std::size_t>(smoother.lag + 2)), lag_(smoother.lag) {}
 
 void SmoothedJointsSource::hand_on(TrackedFrame& out) {
-  const FrameId& id = ids_[static_cast<std::size_t>(handed_++ % static_cast<std::int64_t>(ids_.size()))];
+  const FrameId& id =
+      ids_[static_cast<std::size_t>(handed_++ % static_cast<std::int64_t>(ids_.size()))];
   out.sequence = id.sequence;
   out.timestamp_ns = id.timestamp_ns;
   out.joints = smooth_.joints.joints;

@@ -41,7 +41,8 @@ PipelineOptions pipeline_options(const BoxConfig& c, std::vector<const UnaryCost
   o.default_metres_per_pixel = c.metres_per_pixel;
   o.width = c.camera.width;
   o.height = c.camera.height;
-  if (c.tracker == TrackerKind::network) o.scale_evidence_weight = static_cast<float>(c.keypoints.depth_weight);
+  if (c.tracker == TrackerKind::network)
+    o.scale_evidence_weight = static_cast<float>(c.keypoints.depth_weight);
   o.unary_costs = std::move(unary_costs);
   return o;
 }
@@ -109,21 +110,24 @@ void TakeRecorder::joints_row(std::int64_t k, const TrackedFrame& joints) {
     if (!lost_open_) {
       lost_open_ = true;
       ++lost_spans_;
-      if (lost_listed_ < kListedLostSpans) lost_[static_cast<std::size_t>(lost_listed_++)] = {k, 0, t};
+      if (lost_listed_ < kListedLostSpans)
+        lost_[static_cast<std::size_t>(lost_listed_++)] = {k, 0, t};
     }
     if (lost_spans_ <= kListedLostSpans) ++lost_[static_cast<std::size_t>(lost_listed_ - 1)].frames;
   } else {
     lost_open_ = false;
   }
   writer_.push_joints2d(k, t, joints.joints, joints.confidence);
-  if (config_.take.review_video) writer_.commit_video(k, joints.joints, joints.found, &joints.confidence);
+  if (config_.take.review_video)
+    writer_.commit_video(k, joints.joints, joints.found, &joints.confidence);
   emit_rows(pipeline_->push(joints, rows_));
 }
 
 void TakeRecorder::emit_rows(int n) {
   for (int i = 0; i < n; ++i) {
     const Pose3Row& r = rows_[static_cast<std::size_t>(i)];
-    writer_.push_joints3d(r.frame, frames_ring_[static_cast<std::size_t>(r.frame) % frames_ring_.size()].t,
+    writer_.push_joints3d(r.frame,
+                          frames_ring_[static_cast<std::size_t>(r.frame) % frames_ring_.size()].t,
                           r.joints_m, r.confidence);
   }
   if (calibration_sent_ || !pipeline_->calibration_decided()) return;

@@ -1,13 +1,13 @@
 // Google Benchmark: FlipDecoder per-frame cost on the bundled CMU excerpt (items/s = frames/s).
-#include <benchmark/benchmark.h>
-
 #include <fstream>
 #include <sstream>
 
+#include <benchmark/benchmark.h>
+
 #include "mocap/core/bvh.h"
 #include "mocap/core/flip_decoder.h"
-#include "mocap/core/skeleton_map.h"
 #include "mocap/core/scene.h"
+#include "mocap/core/skeleton_map.h"
 
 namespace {
 
@@ -42,10 +42,11 @@ void decode(benchmark::State& state, mocap::BodyKind body, mocap::CostKind cost,
   mocap::PoseEstimate e;
   for (auto _ : state) {
     state.PauseTiming();
-    mocap::FlipDecoder decoder(config);  // start-up allocation is not per-frame cost
+    mocap::FlipDecoder decoder(config);         // start-up allocation is not per-frame cost
     decoder.set_initial_pose(s.truth.front());  // as from the box's calibration pose
     state.ResumeTiming();
-    for (std::size_t i = 0; i < frames; ++i) benchmark::DoNotOptimize(decoder.push(s.observed[i], e));
+    for (std::size_t i = 0; i < frames; ++i)
+      benchmark::DoNotOptimize(decoder.push(s.observed[i], e));
     while (decoder.flush(e)) benchmark::DoNotOptimize(e.mask);
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * frames));
@@ -56,14 +57,21 @@ using mocap::CostKind;
 using mocap::DecoderKind;
 constexpr std::size_t kAll = 1 << 30;
 
-BENCHMARK_CAPTURE(decode, upper_depth_change, BodyKind::upper, CostKind::depth_change, DecoderKind::fast, kAll);
-BENCHMARK_CAPTURE(decode, full_depth_change, BodyKind::full, CostKind::depth_change, DecoderKind::fast, kAll);
-BENCHMARK_CAPTURE(decode, upper_velocity, BodyKind::upper, CostKind::velocity, DecoderKind::fast, kAll);
-BENCHMARK_CAPTURE(decode, full_velocity, BodyKind::full, CostKind::velocity, DecoderKind::fast, kAll);
+BENCHMARK_CAPTURE(decode, upper_depth_change, BodyKind::upper, CostKind::depth_change,
+                  DecoderKind::fast, kAll);
+BENCHMARK_CAPTURE(decode, full_depth_change, BodyKind::full, CostKind::depth_change,
+                  DecoderKind::fast, kAll);
+BENCHMARK_CAPTURE(decode, upper_velocity, BodyKind::upper, CostKind::velocity, DecoderKind::fast,
+                  kAll);
+BENCHMARK_CAPTURE(decode, full_velocity, BodyKind::full, CostKind::velocity, DecoderKind::fast,
+                  kAll);
 BENCHMARK_CAPTURE(decode, full_angular, BodyKind::full, CostKind::angular, DecoderKind::fast, kAll);
 BENCHMARK_CAPTURE(decode, full_hmm, BodyKind::full, CostKind::hmm, DecoderKind::fast, kAll);
 // Fast and exhaustive side by side on the same first 30 frames.
-BENCHMARK_CAPTURE(decode, full_depth_change_fast_30, BodyKind::full, CostKind::depth_change, DecoderKind::fast, 30);
-BENCHMARK_CAPTURE(decode, full_depth_change_exhaustive_30, BodyKind::full, CostKind::depth_change, DecoderKind::exhaustive, 30)->Iterations(1);
+BENCHMARK_CAPTURE(decode, full_depth_change_fast_30, BodyKind::full, CostKind::depth_change,
+                  DecoderKind::fast, 30);
+BENCHMARK_CAPTURE(decode, full_depth_change_exhaustive_30, BodyKind::full, CostKind::depth_change,
+                  DecoderKind::exhaustive, 30)
+    ->Iterations(1);
 
 }  // namespace

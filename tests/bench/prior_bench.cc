@@ -1,9 +1,9 @@
 // Google Benchmark: one evaluation of each pose prior on a candidate pose (items/s = poses/s).
 // The decoder calls them once per candidate of every frame.
-#include <benchmark/benchmark.h>
-
 #include <string>
 #include <vector>
+
+#include <benchmark/benchmark.h>
 
 #include "mocap/core/anatomical_prior.h"
 #include "mocap/core/pose_prior.h"
@@ -19,10 +19,10 @@ mocap::FrameGeometry frame() {
   mocap::FrameGeometry g;
   g.neck_px = {320, 140};
   g.height_px = 400;
-  const float d2[mocap::kMaxLinks][3] = {{0, 70, 20},  {50, 0, 12},  {10, -60, 40}, {20, -40, 40},
-                                         {-50, 0, 12}, {-8, -65, 30}, {-30, -35, 40}, {0, -110, 30},
-                                         {36, 0, 10},  {-36, 0, 10}, {5, -90, 35},  {-10, -88, 38},
-                                         {0, -85, 45}, {3, -90, 40}};
+  const float d2[mocap::kMaxLinks][3] = {
+      {0, 70, 20},   {50, 0, 12},    {10, -60, 40}, {20, -40, 40}, {-50, 0, 12},
+      {-8, -65, 30}, {-30, -35, 40}, {0, -110, 30}, {36, 0, 10},   {-36, 0, 10},
+      {5, -90, 35},  {-10, -88, 38}, {0, -85, 45},  {3, -90, 40}};
   for (int l = 0; l < mocap::kMaxLinks; ++l) {
     g.d2[l] = {d2[l][0], d2[l][1]};
     g.dz[l] = g.dz_seen[l] = d2[l][2];

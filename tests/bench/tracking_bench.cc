@@ -1,6 +1,8 @@
 // The tracker's stages at 640x480 on simulated-camera frames (rendering excluded): colour classes
 // with background gating and clean-up, blob labelling, parts and joints, the smoother, and the
 // whole tracker on BGR and I420.
+#include <fstream>
+#include <sstream>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -13,9 +15,6 @@
 #include "mocap/eval/skin_eval.h"
 #include "mocap/sim/pose_source.h"
 #include "mocap/sim/simulated_camera.h"
-
-#include <fstream>
-#include <sstream>
 
 namespace {
 
@@ -39,7 +38,8 @@ const Frames& frames() {
     so.body = BodyKind::full;
     so.noise_px = 0;
     auto scene = make_scene(model_positions(*clip, *map), clip->frame_time, so);
-    const sim::ClipPoses poses(std::vector<Joints3>(scene->truth.begin(), scene->truth.begin() + 60), scene->fps);
+    const sim::ClipPoses poses(
+        std::vector<Joints3>(scene->truth.begin(), scene->truth.begin() + 60), scene->fps);
     auto cam = sim::SimulatedCamera::create(sim::CameraOptions{}, poses);
     sim::FrameTruth t = cam->allocate_truth();
     for (int i = 0; i < 60; ++i) {
@@ -65,7 +65,8 @@ const Frames& frames() {
 
 tracking::ImageView view(const cv::Mat& m, bool i420) {
   return i420 ? tracking::i420_view(m.data, 640, 480)
-              : tracking::packed_view(tracking::PixelFormat::bgr, m.data, 640, 480, static_cast<int>(m.step));
+              : tracking::packed_view(tracking::PixelFormat::bgr, m.data, 640, 480,
+                                      static_cast<int>(m.step));
 }
 
 std::unique_ptr<tracking::Tracker> tracker(BodyKind body, bool i420) {
@@ -89,7 +90,12 @@ void BM_Tracker(benchmark::State& state) {
   }
   state.SetLabel(std::string(i420 ? "i420 " : "bgr ") + std::string(body_name(body)));
 }
-BENCHMARK(BM_Tracker)->Args({0, 0})->Args({1, 0})->Args({0, 1})->Args({1, 1})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Tracker)
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({0, 1})
+    ->Args({1, 1})
+    ->Unit(benchmark::kMicrosecond);
 
 void BM_Stage_CellMasks(benchmark::State& state) {
   const tracking::ColourLut lut(frames().skin, tracking::GoldColour{});

@@ -1,9 +1,9 @@
 // The anatomical priors: each term's pose it must forbid and the poses it must allow.
 #include "mocap/core/anatomical_prior.h"
 
-#include <gtest/gtest.h>
-
 #include <numbers>
+
+#include <gtest/gtest.h>
 
 #include "standing_pose.h"
 
@@ -50,10 +50,10 @@ TEST(AnatomicalPrior, ElbowBentBackwardIsForbiddenForwardAndInwardAllowed) {
     return term(test::with(base, Joint::left_wrist, Joint::left_elbow, d),
                 AnatomyTerm::elbow_backward);
   };
-  EXPECT_GT(wrist({0, 0, -58}), 3.0f);    // forearm straight back: the elbow bent the wrong way
-  EXPECT_EQ(wrist({0, 0, 58}), 0.0f);     // forward: a plain flexion
-  EXPECT_EQ(wrist({-50, 0, 29}), 0.0f);   // across the belly: flexion with internal rotation
-  EXPECT_EQ(wrist({40, 0, 42}), 0.0f);    // outward: external rotation
+  EXPECT_GT(wrist({0, 0, -58}), 3.0f);   // forearm straight back: the elbow bent the wrong way
+  EXPECT_EQ(wrist({0, 0, 58}), 0.0f);    // forward: a plain flexion
+  EXPECT_EQ(wrist({-50, 0, 29}), 0.0f);  // across the belly: flexion with internal rotation
+  EXPECT_EQ(wrist({40, 0, 42}), 0.0f);   // outward: external rotation
 }
 
 TEST(AnatomicalPrior, HeadBehindTheBackIsForbidden) {
@@ -89,8 +89,8 @@ TEST(AnatomicalPrior, ForearmThroughTheTorsoIsForbidden) {
   const Joints3 in_front = test::with(base, Joint::left_wrist, Joint::left_elbow, {-45, 0, 36});
   EXPECT_EQ(term(in_front, AnatomyTerm::collision), 0.0f);
   // Without a scale there are no capsules.
-  EXPECT_EQ(anatomy_terms(through, BodyKind::full, 0.0f)[static_cast<std::size_t>(
-                AnatomyTerm::collision)],
+  EXPECT_EQ(anatomy_terms(through, BodyKind::full,
+                          0.0f)[static_cast<std::size_t>(AnatomyTerm::collision)],
             0.0f);
 }
 
@@ -111,8 +111,8 @@ TEST(AnatomicalPrior, FacingAwayFromTheCameraIsCostly) {
 }
 
 TEST(AnatomicalPrior, CostIsTheWeightedSum) {
-  const Joints3 pose = test::with(test::standing_person(), Joint::left_wrist, Joint::left_elbow,
-                                  {0, 0, -58});
+  const Joints3 pose =
+      test::with(test::standing_person(), Joint::left_wrist, Joint::left_elbow, {0, 0, -58});
   FrameGeometry g;
   g.height_px = test::kTestHeightPx;
   AnatomyOptions options;

@@ -80,7 +80,8 @@ TEST(CandidateGenerator, RejectsAForearmThroughTheTorso) {
   p[index(Joint::left_wrist)] = Eigen::Vector3f(320, -200, -8);  // inside the torso capsule
   const FrameGeometry g = geometry(p, BodyKind::upper);
   CandidateGenerator gen(CandidateOptions{BodyKind::upper, true, true});
-  EXPECT_FALSE(gen.feasible(g, 400, static_cast<FlipMask>(mask_from_pose(p, BodyKind::upper) & g.two_state_mask)));
+  EXPECT_FALSE(gen.feasible(
+      g, 400, static_cast<FlipMask>(mask_from_pose(p, BodyKind::upper) & g.two_state_mask)));
 }
 
 TEST(CandidateGenerator, WithoutConstraintsEveryMaskIsACandidate) {

@@ -79,9 +79,8 @@ const BodyConstraint& find(std::string_view name) {
   for (const BodyConstraint& c : collision_constraints(BodyKind::full))
     if (name == c.name) return c;
   ADD_FAILURE() << "no constraint named " << name;
-  static const BodyConstraint none{"none", 0, [](const Joints3&, const ConstraintContext&) {
-                                     return true;
-                                   }};
+  static const BodyConstraint none{"none", 0,
+                                   [](const Joints3&, const ConstraintContext&) { return true; }};
   return none;
 }
 
@@ -284,10 +283,9 @@ TEST(Constraints, FeasibilityDoesNotDependOnWhereTheBodyFaces) {
     const Joints3 p = pose_from(d);
     for (float yaw = 0.0f; yaw < 360.0f; yaw += 30.0f) {
       for (float pitch : {-60.0f, 0.0f, 45.0f}) {
-        const Eigen::Matrix3f rot =
-            (Eigen::AngleAxisf(pitch * kPi / 180, Vec3::UnitX()) *
-             Eigen::AngleAxisf(yaw * kPi / 180, Vec3::UnitY()))
-                .toRotationMatrix();
+        const Eigen::Matrix3f rot = (Eigen::AngleAxisf(pitch * kPi / 180, Vec3::UnitX()) *
+                                     Eigen::AngleAxisf(yaw * kPi / 180, Vec3::UnitY()))
+                                        .toRotationMatrix();
         EXPECT_EQ(violations(transformed(p, rot, 1.0f), BodyKind::full), "")
             << "yaw " << yaw << " pitch " << pitch;
       }
@@ -528,7 +526,8 @@ TEST(Constraints, ScalingThePoseAndHeightTogetherChangesNothing) {
   EXPECT_GT(rejected, 0);  // the random poses do exercise rejections
 }
 
-// --- Masks ----------------------------------------------------------------------------------------
+// --- Masks
+// ----------------------------------------------------------------------------------------
 
 // Whether joint j lies below link l (its chain from the neck passes through l).
 bool below(int l, Joint j) {

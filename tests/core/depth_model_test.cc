@@ -66,10 +66,10 @@ SwingRun smooth_swing(const std::vector<Joints3>& truth, unsigned seed) {
       const float seen = (p[index(Joint::left_wrist)] - p[index(Joint::left_elbow)]).norm();
       const float dz = true_dz(truth[t + static_cast<std::size_t>(f)], l);
       // Signs where the decoder would have two states; none near the plane.
-      obs[static_cast<std::size_t>(f)] = {
-          seen, lengths.px[l],
-          measured_dz(p) > resolution ? (dz > 0 ? std::int8_t{1} : std::int8_t{-1})
-                                      : std::int8_t{0}};
+      obs[static_cast<std::size_t>(f)] = {seen, lengths.px[l],
+                                          measured_dz(p) > resolution
+                                              ? (dz > 0 ? std::int8_t{1} : std::int8_t{-1})
+                                              : std::int8_t{0}};
     }
     smoother.finalize(obs, frames, out);
     const float dz = true_dz(truth[t], l);
@@ -121,8 +121,8 @@ TEST(DepthSmoother, RejectsWindowsItWasNotSizedFor) {
 }
 
 struct DecodedSwing {
-  double error = 0;  // mean |dz - true dz| over the frames (px)
-  int zero = 0;      // frames whose forearm depth is exactly 0
+  double error = 0;           // mean |dz - true dz| over the frames (px)
+  int zero = 0;               // frames whose forearm depth is exactly 0
   int in_plane = 0;           // frames one-state for the search (the forearm near the plane)
   double in_plane_error = 0;  // summed |dz - true dz| over those frames (px)
 };

@@ -14,9 +14,7 @@
 namespace mocap {
 namespace {
 
-Eigen::Vector2f image_of(const Joints3& p, Joint j) {
-  return {p[index(j)].x(), -p[index(j)].y()};
-}
+Eigen::Vector2f image_of(const Joints3& p, Joint j) { return {p[index(j)].x(), -p[index(j)].y()}; }
 
 TEST(OcclusionCost, PrefersThePoseThatPutsTheFrontPartInFront) {
   Joints3 behind = test::standing_pose();
@@ -36,8 +34,9 @@ TEST(OcclusionCost, PrefersThePoseThatPutsTheFrontPartInFront) {
                   occlusion_cost(in_front, e, BodyKind::upper, 4.0f));
   // Cues on links the body does not have are ignored.
   ImageEvidence legs;
-  legs.add({static_cast<std::int8_t>(link::left_thigh), static_cast<std::int8_t>(link::left_forearm),
-            image_of(behind, Joint::left_wrist), 0.9f});
+  legs.add({static_cast<std::int8_t>(link::left_thigh),
+            static_cast<std::int8_t>(link::left_forearm), image_of(behind, Joint::left_wrist),
+            0.9f});
   EXPECT_EQ(occlusion_cost(behind, legs, BodyKind::upper, 4.0f), 0.0f);
 }
 
@@ -48,7 +47,8 @@ TEST(OcclusionCost, TorsoDepthIsItsFrontPlane) {
   EXPECT_NEAR(link_depth_at(p, link::torso, image_of(p, Joint::waist)), -10.0f, 1e-3f);
   EXPECT_NEAR(link_depth_at(p, link::torso, image_of(p, Joint::left_shoulder)), -5.0f, 1e-3f);
   // A limb: z along its segment at the nearest point.
-  const Eigen::Vector2f mid = 0.5f * (image_of(p, Joint::left_elbow) + image_of(p, Joint::left_wrist));
+  const Eigen::Vector2f mid =
+      0.5f * (image_of(p, Joint::left_elbow) + image_of(p, Joint::left_wrist));
   EXPECT_NEAR(link_depth_at(p, link::left_forearm, mid), 20.0f, 1e-3f);
 }
 
@@ -225,10 +225,11 @@ TEST(OcclusionCost, ACueFlipsTheSignSmoothnessAloneGetsWrong) {
   for (std::size_t k = 6; k < truth.size(); ++k) {
     // Only where it is true: the wrist clearly behind the torso's plane.
     const Eigen::Vector2f at = image_of(truth[k], Joint::left_wrist);
-    if (link_depth_at(truth[k], link::torso, at) < link_depth_at(truth[k], link::left_forearm, at) + 4)
+    if (link_depth_at(truth[k], link::torso, at) <
+        link_depth_at(truth[k], link::left_forearm, at) + 4)
       continue;
-    cues[k].add({static_cast<std::int8_t>(link::torso), static_cast<std::int8_t>(link::left_forearm),
-                 at, 0.9f});
+    cues[k].add({static_cast<std::int8_t>(link::torso),
+                 static_cast<std::int8_t>(link::left_forearm), at, 0.9f});
     ++cued;
   }
   ASSERT_GE(cued, 2);

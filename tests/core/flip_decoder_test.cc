@@ -45,7 +45,8 @@ int wrong_forearm_signs(const std::vector<PoseEstimate>& out, const std::vector<
   int wrong = 0;
   for (std::size_t k = 0; k < out.size(); ++k) {
     if (!(out[k].geometry.two_state_mask >> link::left_forearm & 1U)) continue;
-    const bool toward = truth[k][index(Joint::left_wrist)].z() > truth[k][index(Joint::left_elbow)].z();
+    const bool toward =
+        truth[k][index(Joint::left_wrist)].z() > truth[k][index(Joint::left_elbow)].z();
     if (((out[k].mask >> link::left_forearm & 1U) != 0) != toward) ++wrong;
   }
   return wrong;
@@ -179,7 +180,8 @@ TEST(FlipDecoder, FirstOrderCostBouncesOffTheImagePlane) {
 TEST(FlipDecoder, KeepsSignWhileLinkIsFarFromImagePlane) {
   // Swinging 30..70 degrees: always toward the camera; no decoder may flip it.
   const auto truth = test::forearm_swing(21, 30, 2);
-  for (CostKind cost : {CostKind::depth_change, CostKind::velocity, CostKind::angular, CostKind::hmm})
+  for (CostKind cost :
+       {CostKind::depth_change, CostKind::velocity, CostKind::angular, CostKind::hmm})
     EXPECT_EQ(wrong_forearm_signs(run(noiseless(cost, 3), truth), truth), 0) << cost_name(cost);
 }
 
@@ -205,13 +207,15 @@ void expect_same_path(const DecoderConfig& fast, const std::vector<Joints3>& tru
   const auto a = run(fast, truth, false);
   const auto b = run(exhaustive, truth, false);
   ASSERT_EQ(a.size(), b.size()) << what;
-  for (std::size_t k = 0; k < a.size(); ++k) EXPECT_EQ(a[k].mask, b[k].mask) << what << " frame " << k;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    EXPECT_EQ(a[k].mask, b[k].mask) << what << " frame " << k;
 }
 
 TEST(FlipDecoder, FastAndExhaustiveFindTheSamePath) {
   const auto truth = test::forearm_swing(25, 20, 7);
   for (BodyKind body : {BodyKind::upper, BodyKind::full}) {
-    for (CostKind cost : {CostKind::depth_change, CostKind::velocity, CostKind::angular, CostKind::hmm}) {
+    for (CostKind cost :
+         {CostKind::depth_change, CostKind::velocity, CostKind::angular, CostKind::hmm}) {
       for (float reacquire : {std::numeric_limits<float>::infinity(), 0.5f, 8.0f}) {
         DecoderConfig fast = noiseless(cost, 4);
         fast.body = body;
@@ -234,9 +238,9 @@ TEST(FlipDecoder, FastAndExhaustiveAgreeWhenTransitionsAreCapped) {
         fast.max_flips_per_transition = flips;
         fast.max_layer_nodes = nodes;
         fast.reacquire_nats = reacquire;
-        expect_same_path(fast, truth, "flips " + std::to_string(flips) + " nodes " +
-                                          std::to_string(nodes) + " reacquire " +
-                                          std::to_string(reacquire));
+        expect_same_path(fast, truth,
+                         "flips " + std::to_string(flips) + " nodes " + std::to_string(nodes) +
+                             " reacquire " + std::to_string(reacquire));
       }
     }
   }
@@ -317,9 +321,9 @@ TEST(FlipDecoder, FastAndExhaustiveFindTheSamePathWithEvidenceAndClampedDepth) {
   std::vector<ImageEvidence> cues(truth.size());
   for (std::size_t k = 0; k < truth.size(); k += 3) {
     const Joints3& p = truth[k];
-    cues[k].add({static_cast<std::int8_t>(link::torso), static_cast<std::int8_t>(link::left_forearm),
-                 Eigen::Vector2f(p[index(Joint::left_wrist)].x(), -p[index(Joint::left_wrist)].y()),
-                 0.8f});
+    cues[k].add(
+        {static_cast<std::int8_t>(link::torso), static_cast<std::int8_t>(link::left_forearm),
+         Eigen::Vector2f(p[index(Joint::left_wrist)].x(), -p[index(Joint::left_wrist)].y()), 0.8f});
   }
   for (BodyKind body : {BodyKind::upper, BodyKind::full}) {
     for (bool continuous : {true, false}) {

@@ -16,7 +16,8 @@ TEST(FrameGeometry, DepthOffsetIsWhatTheLengthLeavesOverTheProjection) {
   o.noise_px = 0;
   const FrameGeometry g = make_geometry(test::project(pose), lengths_of(pose, BodyKind::full), o);
   for (int l = 0; l < kMaxLinks; ++l) {
-    const float true_dz = std::abs(pose[index(kLinks[l].child)].z() - pose[index(kLinks[l].parent)].z());
+    const float true_dz =
+        std::abs(pose[index(kLinks[l].child)].z() - pose[index(kLinks[l].parent)].z());
     if (g.two_state_mask >> l & 1U) {
       EXPECT_NEAR(g.dz[l], true_dz, 1e-2f) << link_name(l);
     } else {
@@ -89,7 +90,8 @@ TEST(FrameGeometry, FlippingOneBitMirrorsOnlyThatLinksSubtree) {
   const FrameGeometry g = make_geometry(test::project(pose), lengths_of(pose, BodyKind::full), o);
   const FlipMask m = mask_from_pose(pose, BodyKind::full);
   const Joints3 a = pose_from_mask(g, m, BodyKind::full);
-  const Joints3 b = pose_from_mask(g, static_cast<FlipMask>(m ^ (1U << link::left_upper_arm)), BodyKind::full);
+  const Joints3 b =
+      pose_from_mask(g, static_cast<FlipMask>(m ^ (1U << link::left_upper_arm)), BodyKind::full);
   for (Joint j : {Joint::head, Joint::right_wrist, Joint::left_ankle, Joint::left_shoulder})
     EXPECT_EQ(a[index(j)], b[index(j)]);
   EXPECT_NEAR(b[index(Joint::left_elbow)].z() - a[index(Joint::left_elbow)].z(),

@@ -63,11 +63,13 @@ TEST(FuzzRegressions, TrackerTracksATwoPixelWideFrame) {
 // is declared with batch 15105 and its output with batch 1. XNNPACK sizes each value from the
 // declared dims and writes what the operator computes: a heap overflow when the network ran.
 TEST(FuzzRegressions, AConvolutionDeclaredSmallerThanItComputesIsRefused) {
-  auto graph = mocap::keypoints::read_tflite(read_fixture("tflite/conv_output_smaller_than_computed.tflite"));
+  auto graph = mocap::keypoints::read_tflite(
+      read_fixture("tflite/conv_output_smaller_than_computed.tflite"));
   ASSERT_TRUE(graph.ok()) << graph.error();
   auto network = mocap::keypoints::Network::create(std::move(*graph), {});
   ASSERT_FALSE(network.ok());
-  EXPECT_EQ(network.error(), "operator 0 (CONV_2D): computes [15105,2,2,2] but its output is declared [1,2,2,2]");
+  EXPECT_EQ(network.error(),
+            "operator 0 (CONV_2D): computes [15105,2,2,2] but its output is declared [1,2,2,2]");
 }
 
 // tests/fixtures/fuzz/tflite/tensor_written_twice.tflite: two operators write one tensor, which
@@ -75,7 +77,8 @@ TEST(FuzzRegressions, AConvolutionDeclaredSmallerThanItComputesIsRefused) {
 TEST(FuzzRegressions, ATensorWrittenByTwoOperatorsIsRefused) {
   auto graph = mocap::keypoints::read_tflite(read_fixture("tflite/tensor_written_twice.tflite"));
   ASSERT_FALSE(graph.ok());
-  EXPECT_EQ(graph.error(), "operator 1: writes tensor 2, which the input or an earlier operator wrote");
+  EXPECT_EQ(graph.error(),
+            "operator 1: writes tensor 2, which the input or an earlier operator wrote");
 }
 
 // tests/fixtures/fuzz/tflite/add_with_six_inputs.tflite and logistic_with_two_inputs.tflite: an
@@ -86,7 +89,8 @@ TEST(FuzzRegressions, AnOperatorWithMoreInputsThanItTakesIsRefused) {
   auto add = mocap::keypoints::read_tflite(read_fixture("tflite/add_with_six_inputs.tflite"));
   ASSERT_FALSE(add.ok());
   EXPECT_EQ(add.error(), "operator 2: ADD takes 2 inputs, not 6");
-  auto logistic = mocap::keypoints::read_tflite(read_fixture("tflite/logistic_with_two_inputs.tflite"));
+  auto logistic =
+      mocap::keypoints::read_tflite(read_fixture("tflite/logistic_with_two_inputs.tflite"));
   ASSERT_FALSE(logistic.ok());
   EXPECT_EQ(logistic.error(), "operator 1: LOGISTIC takes 1 input, not 2");
 }
@@ -96,7 +100,8 @@ TEST(FuzzRegressions, AnOperatorWithMoreInputsThanItTakesIsRefused) {
 // the operator computing it wrote a value nobody read: XNNPACK gave it no memory and asserted
 // setting up that operator (an abort in the CI smoke run).
 TEST(FuzzRegressions, AReshapeToAComputedShapeIsRefused) {
-  auto graph = mocap::keypoints::read_tflite(read_fixture("tflite/reshape_to_a_computed_shape.tflite"));
+  auto graph =
+      mocap::keypoints::read_tflite(read_fixture("tflite/reshape_to_a_computed_shape.tflite"));
   ASSERT_FALSE(graph.ok());
   EXPECT_EQ(graph.error(), "operator 0: RESHAPE's new shape (input 1) is not an int32 constant");
 }

@@ -2,8 +2,6 @@
 // its file format's errors.
 #include "mocap/core/pose_prior.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -14,6 +12,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "mocap/core/bvh.h"
 #include "mocap/core/scene.h"
@@ -150,8 +150,8 @@ TEST(ShippedPrior, ForbidsTheHeadBehindTheBack) {
 TEST(ShippedPrior, PrefersTheTrunkUprightToLeaningFarBack) {
   const Joints3 base = test::standing_person();
   // Rotating about +x by -60 deg tips the head toward -z: away from the camera the person faces.
-  const Joints3 back = test::rotated(base, AngleAxisf(-60 * std::numbers::pi_v<float> / 180,
-                                                      Vector3f::UnitX()));
+  const Joints3 back =
+      test::rotated(base, AngleAxisf(-60 * std::numbers::pi_v<float> / 180, Vector3f::UnitX()));
   EXPECT_GT(cost(back, BodyKind::upper) - cost(base, BodyKind::upper), 3.0f);
 }
 
@@ -164,8 +164,8 @@ TEST(ShippedPrior, LeftAndRightAreMirrorImages) {
   // Trained with left and right pooled, so a pose and its mirror image cost the same, up to
   // training samples exactly on a bin boundary of the lateral axis (0 and -0 share a bin, so
   // they are not mirrored there): a few hundredths of a nat in the shanks' tables.
-  Joints3 pose = test::with(test::standing_person(), Joint::left_wrist, Joint::left_elbow,
-                            {-20, 30, 45});
+  Joints3 pose =
+      test::with(test::standing_person(), Joint::left_wrist, Joint::left_elbow, {-20, 30, 45});
   pose = test::with(pose, Joint::right_ankle, Joint::right_knee, {5, -80, -55});
   Joints3 mirror = pose;
   for (auto [l, r] : {std::pair{Joint::left_shoulder, Joint::right_shoulder},
@@ -187,12 +187,13 @@ TEST(PosePriorCost, FactoredTablesGiveExactlyTheDirectCost) {
     FrameGeometry g;
     g.neck_px = {320, 140};
     g.height_px = 400;
-    const Joints3 base = test::with(test::standing_person(), Joint::left_wrist, Joint::left_elbow,
-                                    {20, 30, 45});
+    const Joints3 base =
+        test::with(test::standing_person(), Joint::left_wrist, Joint::left_elbow, {20, 30, 45});
     for (int l = 0; l < link_count(body); ++l) {
       const Vector3f d = base[index(kLinks[l].child)] - base[index(kLinks[l].parent)];
       g.d2[l] = d.head<2>();
-      g.dz[l] = g.dz_seen[l] = l == link::right_forearm ? 0.0f : 5.0f + std::abs(d.z()) + static_cast<float>(l);
+      g.dz[l] = g.dz_seen[l] =
+          l == link::right_forearm ? 0.0f : 5.0f + std::abs(d.z()) + static_cast<float>(l);
     }
     const PosePriorCost factored(shipped(), body, 2.0f);
     for (int pass = 0; pass < 2; ++pass)
@@ -308,8 +309,8 @@ TEST(PosePriorTrainer, LearnsFromAFixtureClip) {
       const Vector3f c = cube.centre(b);
       const float m = c.cwiseAbs().maxCoeff();
       const float cell = 4.0f / static_cast<float>(cube.n * cube.n);
-      integral += std::exp(-prior->table()[static_cast<std::size_t>(t * cube.bins() + b)]) *
-                  cell * std::pow(m, 3.0f);
+      integral += std::exp(-prior->table()[static_cast<std::size_t>(t * cube.bins() + b)]) * cell *
+                  std::pow(m, 3.0f);
     }
     EXPECT_NEAR(integral, 1.0, 0.05) << t;
   }
@@ -338,15 +339,17 @@ TEST(PosePriorTrainer, ShippedFileIsWhatTheCmuClipsGive) {
   auto prior = trainer.build();
   ASSERT_TRUE(prior) << prior.error();
   // Bit-identical on x86-64, where the file was made. Elsewhere floating point rounds differently
-  // (aarch64's gcc fuses multiply-adds, for one), a few directions fall into a neighbouring bin, and the costs
-  // move by up to 0.009 nats (measured under qemu-aarch64); leaving out one of the 55 clips moves
-  // them by up to 0.42. So agreement within 0.05 nats still says "these clips, nothing else".
+  // (aarch64's gcc fuses multiply-adds, for one), a few directions fall into a neighbouring bin,
+  // and the costs move by up to 0.009 nats (measured under qemu-aarch64); leaving out one of the 55
+  // clips moves them by up to 0.42. So agreement within 0.05 nats still says "these clips, nothing
+  // else".
   EXPECT_EQ(prior->cube().n, shipped().cube().n);
   const std::vector<float>& made = prior->table();
   const std::vector<float>& ship = shipped().table();
   ASSERT_EQ(made.size(), ship.size());
   float worst = 0;
-  for (std::size_t i = 0; i < made.size(); ++i) worst = std::max(worst, std::abs(made[i] - ship[i]));
+  for (std::size_t i = 0; i < made.size(); ++i)
+    worst = std::max(worst, std::abs(made[i] - ship[i]));
   EXPECT_LT(worst, 0.05f) << "the shipped prior is not what scripts/train-prior gives";
 }
 

@@ -11,7 +11,8 @@ namespace {
 TEST(DecoderAllocation, PushAndFlushAllocateNothingAfterConstruction) {
   const auto truth = test::forearm_swing(60, 20, 3);
   for (BodyKind body : {BodyKind::upper, BodyKind::full}) {
-    for (CostKind cost : {CostKind::depth_change, CostKind::velocity, CostKind::angular, CostKind::hmm}) {
+    for (CostKind cost :
+         {CostKind::depth_change, CostKind::velocity, CostKind::angular, CostKind::hmm}) {
       DecoderConfig config;
       config.body = body;
       config.cost = cost;

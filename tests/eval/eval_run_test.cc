@@ -337,7 +337,8 @@ TEST(BenchRun, FastAndExhaustiveFindTheSamePathWithEverythingOn) {
 TEST(EvalRun, SharedClipsStayWithinTheirKnownBounds) {
   const std::filesystem::path dir = MOCAP_SHARED_DATA_DIR "/mocap/bandai_namco";
   if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no shared data at " << dir;
-  for (const char* clip : {"dataset-1_bye_normal_001.bvh", "dataset-2_wave-both-hands_normal_001.bvh"}) {
+  for (const char* clip :
+       {"dataset-1_bye_normal_001.bvh", "dataset-2_wave-both-hands_normal_001.bvh"}) {
     EvalOptions o;
     o.init = InitMode::truth;
     auto r = run_eval(read((dir / clip).string()), o);

@@ -2,10 +2,10 @@
 // allocating nothing per frame.
 #include "mocap/eval/prior_file.h"
 
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <fstream>
+
+#include <gtest/gtest.h>
 
 #include "mocap/core/anatomical_prior.h"
 #include "mocap/eval/alloc_counter.h"

@@ -105,7 +105,8 @@ double mean_error(const TrackerTake& t, int offset, int first_row = 0) {
     const auto& row = t.joints2d.rows[r];
     const Joints2* truth = truth_of(t, row, offset);
     if (!truth) continue;
-    for (Joint j : {Joint::head, Joint::neck, Joint::waist, Joint::left_wrist, Joint::right_wrist}) {
+    for (Joint j :
+         {Joint::head, Joint::neck, Joint::waist, Joint::left_wrist, Joint::right_wrist}) {
       const std::string name(joint_name(j));
       const int c = t.joints2d.column(name + "_x");
       const Eigen::Vector2f p(static_cast<float>(row[static_cast<std::size_t>(c)]),
@@ -184,10 +185,10 @@ void expect_dancers_lengths(const TrackerTake& t, double link_share, double chai
     for (int l : links) sum += f(l);
     return sum;
   };
-  for (const auto& links : {std::initializer_list<int>{link::left_clavicle, link::left_upper_arm,
-                                                        link::left_forearm},
-                            std::initializer_list<int>{link::head, link::torso},
-                            std::initializer_list<int>{link::left_thigh, link::left_shank}}) {
+  for (const auto& links :
+       {std::initializer_list<int>{link::left_clavicle, link::left_upper_arm, link::left_forearm},
+        std::initializer_list<int>{link::head, link::torso},
+        std::initializer_list<int>{link::left_thigh, link::left_shank}}) {
     const double w = chain(want, links);
     EXPECT_NEAR(chain(got, links), w, chain_share * w) << link_name(*links.begin());
   }
@@ -205,8 +206,8 @@ TEST(BoxTrackerTake, TheCalibrationPoseIsRecognisedOnTheNetworksJoints) {
   const json& c = t.take["calibration"];
   ASSERT_TRUE(c["calibrated"].get<bool>()) << c.dump();
   EXPECT_LE(c["first_pose_frame"].get<int>(), 2) << c.dump();
-  std::printf("metres per pixel %.5f, the simulated camera's %.5f\n", c["metres_per_pixel"].get<double>(),
-              kMmPerPx / 1000.0);
+  std::printf("metres per pixel %.5f, the simulated camera's %.5f\n",
+              c["metres_per_pixel"].get<double>(), kMmPerPx / 1000.0);
   EXPECT_NEAR(c["metres_per_pixel"].get<double>(), kMmPerPx / 1000.0, 0.1 * kMmPerPx / 1000.0);
 }
 
@@ -218,7 +219,8 @@ TEST(BoxTrackerTake, TheCalibrationPoseGivesTheDancersLinkLengthsOnTheSkinTracke
 }
 
 TEST(BoxTrackerTake, WithoutTheCalibrationPoseTheTakeIsNotCalibrated) {
-  const TrackerTake t = record(2.5, /*review_video=*/false, /*calibration_pose=*/false, TrackerKind::skin);
+  const TrackerTake t =
+      record(2.5, /*review_video=*/false, /*calibration_pose=*/false, TrackerKind::skin);
   ASSERT_FALSE(t.take.is_null());
   const json& c = t.take["calibration"];
   EXPECT_FALSE(c["calibrated"].get<bool>()) << c.dump();

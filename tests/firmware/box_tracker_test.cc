@@ -90,7 +90,8 @@ RunResult run_with(const std::filesystem::path& dir, const json& config_extra) {
   return run_scenario(dir, s, config_arg(dir, config_extra));
 }
 
-void expect_setup_fault(const RunResult& r, const std::filesystem::path& dir, const std::string& reason) {
+void expect_setup_fault(const RunResult& r, const std::filesystem::path& dir,
+                        const std::string& reason) {
   EXPECT_EQ(r.exit_code, 0) << r.err;  // it ran, showing FAULT, until the scenario ended
   EXPECT_NE(r.out.find("setup error: "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(reason), std::string::npos) << r.out;
@@ -117,16 +118,19 @@ std::filesystem::path models_with(const std::filesystem::path& dir, const std::s
 
 TEST(BoxTracker, ATruncatedPoseNetworkIsAFaultNamingTheFile) {
   const auto dir = scratch_dir();
-  const std::string whole = read_text(std::string(MOCAP_SOURCE_DATA_DIR) + "/models/pose_landmark_lite.tflite");
+  const std::string whole =
+      read_text(std::string(MOCAP_SOURCE_DATA_DIR) + "/models/pose_landmark_lite.tflite");
   const std::string half = whole.substr(0, whole.size() / 2);
   const auto models = models_with(dir, "pose_landmark_lite.tflite", &half);
   const auto r = run_with(dir, {{"keypoints", {{"models_dir", models.string()}}}});
-  expect_setup_fault(r, dir, (models / "pose_landmark_lite.tflite").string() + ": checksum mismatch");
+  expect_setup_fault(r, dir,
+                     (models / "pose_landmark_lite.tflite").string() + ": checksum mismatch");
 }
 
 TEST(BoxTracker, ACorruptedPoseNetworkIsAFaultNamingTheFile) {
   const auto dir = scratch_dir();
-  std::string bytes = read_text(std::string(MOCAP_SOURCE_DATA_DIR) + "/models/pose_detection.tflite");
+  std::string bytes =
+      read_text(std::string(MOCAP_SOURCE_DATA_DIR) + "/models/pose_detection.tflite");
   bytes[bytes.size() / 3] = static_cast<char>(bytes[bytes.size() / 3] ^ 0x40);  // one bit flipped
   const auto models = models_with(dir, "pose_detection.tflite", &bytes);
   const auto r = run_with(dir, {{"keypoints", {{"models_dir", models.string()}}}});
@@ -136,8 +140,10 @@ TEST(BoxTracker, ACorruptedPoseNetworkIsAFaultNamingTheFile) {
 TEST(BoxTracker, AMissingPoseNetworkIsAFaultNamingTheFile) {
   const auto dir = scratch_dir();
   const auto models = models_with(dir, "", nullptr);
-  const auto r = run_with(dir, {{"keypoints", {{"models_dir", models.string()}, {"model", "full"}}}});
-  expect_setup_fault(r, dir, (models / "pose_landmark_full.tflite").string() + ": cannot read the pose network");
+  const auto r =
+      run_with(dir, {{"keypoints", {{"models_dir", models.string()}, {"model", "full"}}}});
+  expect_setup_fault(
+      r, dir, (models / "pose_landmark_full.tflite").string() + ": cannot read the pose network");
 }
 
 TEST(BoxTracker, AMissingPriorIsAFaultNamingTheFile) {

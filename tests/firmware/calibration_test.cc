@@ -56,8 +56,9 @@ TEST(Calibration, ADancingFirstFrameIsNoCalibration) {
 std::vector<Joints2> window_from(const platform::SimDancer& dancer, int from) {
   std::vector<Joints2> window;
   for (int f = 0; f < 30; ++f)
-    window.push_back(f < from ? project(dancer.pose_at(std::int64_t{f} * 33'333'333 + 5'000'000'000))
-                              : project(dancer.calibration_pose()));
+    window.push_back(f < from
+                         ? project(dancer.pose_at(std::int64_t{f} * 33'333'333 + 5'000'000'000))
+                         : project(dancer.calibration_pose()));
   return window;
 }
 

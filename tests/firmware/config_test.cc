@@ -1,9 +1,9 @@
 // The config file: defaults for every key, errors naming the key, unknown keys refused.
 #include "mocap/firmware/config.h"
 
-#include <gtest/gtest.h>
-
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "box_test_support.h"
 

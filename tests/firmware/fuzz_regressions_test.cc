@@ -2,12 +2,12 @@
 // scenario_fuzz.cc, recovery_fuzz.cc) or while writing them, kept in tests/fixtures/fuzz/<target>/
 // (scripts/fuzz replays them too). Each was an uncaught exception, which ends the box at start-up;
 // each test checks the clear error instead.
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "mocap/firmware/config.h"
 #include "mocap/firmware/recovery.h"

@@ -1,10 +1,10 @@
 // The pose networks' files: checked against SHA256SUMS before they are read, errors naming them.
 #include "mocap/firmware/model_files.h"
 
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "box_test_support.h"
 
@@ -25,7 +25,8 @@ std::filesystem::path copy_models() {
 }
 
 TEST(ModelFiles, TheShippedModelsLoadAndMatchTheirChecksums) {
-  for (const std::string& name : {std::string(kDetectorModel), landmark_model_file("lite"), landmark_model_file("full")}) {
+  for (const std::string& name :
+       {std::string(kDetectorModel), landmark_model_file("lite"), landmark_model_file("full")}) {
     auto g = load_model_file(kShipped, name);
     ASSERT_TRUE(g.ok()) << g.error();
     EXPECT_FALSE(g->ops.empty()) << name;
@@ -62,13 +63,15 @@ TEST(ModelFiles, ATruncatedFileFailsItsChecksum) {
   auto g = load_model_file(dir.string(), "pose_landmark_lite.tflite");
   ASSERT_FALSE(g.ok());
   EXPECT_EQ(g.error().rfind(path.string() + ": checksum mismatch (SHA-256 ", 0), 0u) << g.error();
-  EXPECT_NE(g.error().find("expected f17bfbecadb61c3be1baa8b8d851cc6619c870a87167b32848ad20db306b9d61"),
-            std::string::npos);
+  EXPECT_NE(
+      g.error().find("expected f17bfbecadb61c3be1baa8b8d851cc6619c870a87167b32848ad20db306b9d61"),
+      std::string::npos);
 }
 
 TEST(ModelFiles, AFileTheListDoesNotNameIsRefused) {
   const auto dir = copy_models();
-  write_text(dir / "SHA256SUMS", read_text(dir / "SHA256SUMS").substr(0, 80));  // the detector's line only
+  write_text(dir / "SHA256SUMS",
+             read_text(dir / "SHA256SUMS").substr(0, 80));  // the detector's line only
   auto g = load_model_file(dir.string(), "pose_landmark_lite.tflite");
   ASSERT_FALSE(g.ok());
   EXPECT_EQ(g.error(), (dir / "pose_landmark_lite.tflite").string() + ": not listed in " +
@@ -88,11 +91,13 @@ TEST(ModelFiles, AListedFileThatIsNotAModelIsAParseError) {
   const auto dir = copy_models();
   write_text(dir / "junk.tflite", "junk");
   const std::string junk = "junk";
-  const std::string sum = sha256_hex(std::span(reinterpret_cast<const std::uint8_t*>(junk.data()), junk.size()));
+  const std::string sum =
+      sha256_hex(std::span(reinterpret_cast<const std::uint8_t*>(junk.data()), junk.size()));
   write_text(dir / "SHA256SUMS", sum + "  junk.tflite\n");
   auto g = load_model_file(dir.string(), "junk.tflite");
   ASSERT_FALSE(g.ok());
-  EXPECT_EQ(g.error(), (dir / "junk.tflite").string() + ": not a TFLite model (no TFL3 identifier)");
+  EXPECT_EQ(g.error(),
+            (dir / "junk.tflite").string() + ": not a TFLite model (no TFL3 identifier)");
 }
 
 }  // namespace

@@ -15,9 +15,9 @@ using nlohmann::json;
 
 RunResult run_mocap(const std::filesystem::path& dir, const std::string& args) {
   const auto out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const int status = std::system((std::string(MOCAP_CLI_COMMAND) + " " + args + " >" +
-                                  out.string() + " 2>" + err.string())
-                                     .c_str());
+  const int status = std::system(
+      (std::string(MOCAP_CLI_COMMAND) + " " + args + " >" + out.string() + " 2>" + err.string())
+          .c_str());
   RunResult r;
   if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
   r.out = read_text(out);
@@ -119,8 +119,8 @@ TEST(ProcessCommand, ASecondPassForAVideoWithoutTheCalibrationPose) {
 
 TEST(ProcessCommand, AMissingVideoIsAClearError) {
   const auto dir = scratch_dir();
-  const auto r = run_mocap(dir, "process " + (dir / "none.avi").string() + " --out " +
-                                    (dir / "takes").string());
+  const auto r = run_mocap(
+      dir, "process " + (dir / "none.avi").string() + " --out " + (dir / "takes").string());
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("none.avi: no such video file"), std::string::npos) << r.err;
   EXPECT_TRUE(takes(dir).empty());
@@ -129,8 +129,8 @@ TEST(ProcessCommand, AMissingVideoIsAClearError) {
 TEST(ProcessCommand, ACorruptVideoIsAClearError) {
   const auto dir = scratch_dir();
   write_text(dir / "bad.avi", std::string(4096, 'x'));
-  const auto r = run_mocap(dir, "process " + (dir / "bad.avi").string() + " --out " +
-                                    (dir / "takes").string());
+  const auto r = run_mocap(
+      dir, "process " + (dir / "bad.avi").string() + " --out " + (dir / "takes").string());
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.err, "mocap: " + (dir / "bad.avi").string() + ": OpenCV cannot decode this file\n");
   EXPECT_TRUE(takes(dir).empty()) << r.err;

@@ -1,9 +1,9 @@
 // BlazePose's points to the body model's joints, depth cues, and the offsets' fit.
 #include "mocap/core/keypoints/keypoint_joints.h"
 
-#include <gtest/gtest.h>
-
 #include <random>
+
+#include <gtest/gtest.h>
 
 namespace mocap::keypoints {
 namespace {
@@ -87,15 +87,17 @@ TEST(KeypointJointFit, RecoversOffsetsAndDepthScaleFromNoisyFrames) {
     const float a = turn(rng);
     for (auto& p : l.points) {
       const Eigen::Vector2f d = p.image - Eigen::Vector2f(320, 250);
-      p.image = Eigen::Vector2f(320, 250) + Eigen::Vector2f(std::cos(a) * d.x() - std::sin(a) * d.y(),
-                                                            std::sin(a) * d.x() + std::cos(a) * d.y());
+      p.image =
+          Eigen::Vector2f(320, 250) + Eigen::Vector2f(std::cos(a) * d.x() - std::sin(a) * d.y(),
+                                                      std::sin(a) * d.x() + std::cos(a) * d.y());
       p.z = depth(rng);
     }
     const JointBases b = joint_bases(l);
     Joints2 truth = joints_from_bases(b, truth_model);
     for (auto& p : truth) p += Eigen::Vector2f(noise(rng), noise(rng));
     std::array<float, kJointCount> z;  // the truth 0.4 x the network's depth, toward the camera
-    for (int j = 0; j < kJointCount; ++j) z[static_cast<std::size_t>(j)] = -0.4f * b.z[static_cast<std::size_t>(j)];
+    for (int j = 0; j < kJointCount; ++j)
+      z[static_cast<std::size_t>(j)] = -0.4f * b.z[static_cast<std::size_t>(j)];
     fit.add(b, truth, &z);
   }
   const KeypointJointModel m = fit.solve(KeypointJointModel{}, (1U << kJointCount) - 1);

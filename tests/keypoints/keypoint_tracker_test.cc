@@ -3,7 +3,6 @@
 #include "mocap/core/keypoints/keypoint_tracker.h"
 
 #include <gtest/gtest.h>
-
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -20,7 +19,8 @@ cv::Mat photo() {
 }
 
 tracking::ImageView view_of(const cv::Mat& m) {
-  return tracking::packed_view(tracking::PixelFormat::bgr, m.data, m.cols, m.rows, static_cast<int>(m.step));
+  return tracking::packed_view(tracking::PixelFormat::bgr, m.data, m.cols, m.rows,
+                               static_cast<int>(m.step));
 }
 
 std::unique_ptr<KeypointTracker> make_tracker(KeypointTrackerConfig c = {}) {
@@ -36,10 +36,12 @@ struct Checked {
   float x, y;
 };
 constexpr Checked kHandChecked[] = {
-    {Joint::left_shoulder, 116, 160}, {Joint::right_shoulder, 52, 157}, {Joint::left_elbow, 138, 212},
-    {Joint::right_elbow, 82, 201},    {Joint::left_wrist, 145, 165},    {Joint::right_wrist, 128, 160},
-    {Joint::left_hip, 107, 284},      {Joint::right_hip, 70, 286},      {Joint::left_knee, 117, 367},
-    {Joint::right_knee, 70, 368},     {Joint::left_ankle, 118, 436},    {Joint::right_ankle, 66, 437},
+    {Joint::left_shoulder, 116, 160}, {Joint::right_shoulder, 52, 157},
+    {Joint::left_elbow, 138, 212},    {Joint::right_elbow, 82, 201},
+    {Joint::left_wrist, 145, 165},    {Joint::right_wrist, 128, 160},
+    {Joint::left_hip, 107, 284},      {Joint::right_hip, 70, 286},
+    {Joint::left_knee, 117, 367},     {Joint::right_knee, 70, 368},
+    {Joint::left_ankle, 118, 436},    {Joint::right_ankle, 66, 437},
 };
 // About a tenth of his torso (hips to shoulders, 125 px): what a careful eye can tell on a
 // blurred 640 x 480 photograph of a shirt.
@@ -56,13 +58,16 @@ TEST(KeypointTracker, FindsThePlayerOnAPhotographWhereAnEyeDoes) {
     const Eigen::Vector2f p = out.joints.joints[static_cast<std::size_t>(index(c.joint))];
     EXPECT_LT((p - Eigen::Vector2f(c.x, c.y)).norm(), kTolerancePx)
         << joint_name(c.joint) << " at " << p.transpose() << ", by eye " << c.x << " " << c.y;
-    EXPECT_GT(out.joints.confidence[static_cast<std::size_t>(index(c.joint))], 0.5f) << joint_name(c.joint);
+    EXPECT_GT(out.joints.confidence[static_cast<std::size_t>(index(c.joint))], 0.5f)
+        << joint_name(c.joint);
   }
   // The head is above the neck, the neck between the shoulders, the waist between the hips.
   const auto at = [&](Joint j) { return out.joints.joints[static_cast<std::size_t>(index(j))]; };
   EXPECT_LT(at(Joint::head).y(), at(Joint::neck).y() - 20);
-  EXPECT_NEAR(at(Joint::neck).x(), 0.5f * (at(Joint::left_shoulder).x() + at(Joint::right_shoulder).x()), 10);
-  EXPECT_NEAR(at(Joint::waist).x(), 0.5f * (at(Joint::left_hip).x() + at(Joint::right_hip).x()), 10);
+  EXPECT_NEAR(at(Joint::neck).x(),
+              0.5f * (at(Joint::left_shoulder).x() + at(Joint::right_shoulder).x()), 10);
+  EXPECT_NEAR(at(Joint::waist).x(), 0.5f * (at(Joint::left_hip).x() + at(Joint::right_hip).x()),
+              10);
   EXPECT_EQ(t->stats().detector_runs, 1);  // the first frame only; then the region follows
 }
 
@@ -104,7 +109,8 @@ TEST(KeypointTracker, AnEmptyHallLosesTheDancerAndLooksForHerEveryThirdFrame) {
   EXPECT_EQ(t->stats().lost_frames, 7);
   // The first frame; the frame she was lost (1); then frames 4 and 7.
   EXPECT_EQ(t->stats().detector_runs, 1 + 3);
-  ASSERT_TRUE(t->track(view_of(m), out).ok());  // frame 8: not looked for (the detector's turn is 10)
+  ASSERT_TRUE(
+      t->track(view_of(m), out).ok());  // frame 8: not looked for (the detector's turn is 10)
   EXPECT_FALSE(out.all_parts_found);
   ASSERT_TRUE(t->track(view_of(m), out).ok());
   ASSERT_TRUE(t->track(view_of(m), out).ok());  // frame 10: found again
@@ -133,7 +139,8 @@ TEST(KeypointTracker, AfterALossKeepsTheDancerWhenSomeoneElseIsInView) {
   const float x = out.joints.joints[static_cast<std::size_t>(index(Joint::neck))].x();
   ASSERT_LT(x, 200);
   ASSERT_TRUE(t->track(view_of(wall), out).ok());
-  for (int i = 0; i < 3; ++i) ASSERT_TRUE(t->track(view_of(both), out).ok());  // the detector's turn
+  for (int i = 0; i < 3; ++i)
+    ASSERT_TRUE(t->track(view_of(both), out).ok());  // the detector's turn
   ASSERT_TRUE(out.all_parts_found);
   EXPECT_EQ(t->stats().people_seen_max, 2);
   EXPECT_NEAR(out.joints.joints[static_cast<std::size_t>(index(Joint::neck))].x(), x, 20);
@@ -154,7 +161,10 @@ TEST(KeypointTracker, EveryOtherFrameLeavesTheFramesBetweenToTheSmoother) {
   for (int i = 0; i < 6; ++i) {
     ASSERT_TRUE(t->track(view_of(m), out).ok());
     const bool ran = i % 2 == 0;
-    EXPECT_EQ(out.joints.flags[3] == tracking::JointFlag::predicted && out.joints.confidence[3] == 0, !ran) << i;
+    EXPECT_EQ(
+        out.joints.flags[3] == tracking::JointFlag::predicted && out.joints.confidence[3] == 0,
+        !ran)
+        << i;
   }
   EXPECT_EQ(t->stats().network_frames, 3);
 }
@@ -212,7 +222,8 @@ TEST(KeypointTracker, AllocatesNothingPerFrameAfterWarmUpMallocIncluded) {
   for (int i = 0; i < 3; ++i) ASSERT_TRUE(t->track(view_of(m), out).ok());
   EXPECT_TRUE(out.all_parts_found);
   EXPECT_EQ(eval::allocation_count() - before, 0)
-      << (eval::counts_malloc() ? "operator new and malloc" : "operator new (malloc is the sanitizer's)");
+      << (eval::counts_malloc() ? "operator new and malloc"
+                                : "operator new (malloc is the sanitizer's)");
 }
 
 }  // namespace

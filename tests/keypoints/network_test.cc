@@ -1,9 +1,9 @@
 // Graphs run by XNNPACK: arithmetic as hand-computed, heads left out, concatenation, threads.
 #include "mocap/core/keypoints/network.h"
 
-#include <gtest/gtest.h>
-
 #include <random>
+
+#include <gtest/gtest.h>
 
 #include "keypoint_models.h"
 #include "tiny_models.h"
@@ -45,7 +45,8 @@ TEST(Network, ConcatenatesOnlyWhatItComputes) {
   auto n = Network::create(std::move(*g), {});
   // The input itself is not a computed part: a concatenation needs computed heads.
   ASSERT_FALSE(n.ok());
-  EXPECT_NE(n.error().find("a tensor the network does not compute"), std::string::npos) << n.error();
+  EXPECT_NE(n.error().find("a tensor the network does not compute"), std::string::npos)
+      << n.error();
 }
 
 TEST(Network, ConcatenatesComputedHeadsInOrder) {
@@ -81,7 +82,8 @@ TEST(Network, LeavesOutTheHeadsNobodyReads) {
 std::vector<std::uint8_t> conv3x3_model(bool same, int stride, int out_h, int out_w) {
   TinyTflite m;
   const int in = m.tensor({1, 5, 5, 3}, TinyTflite::kFloat32, 0, "input");
-  const int w = m.tensor({2, 3, 3, 3}, TinyTflite::kFloat32, m.floats(std::vector<float>(54, 0.5f)), "w");
+  const int w =
+      m.tensor({2, 3, 3, 3}, TinyTflite::kFloat32, m.floats(std::vector<float>(54, 0.5f)), "w");
   const int out = m.tensor({1, out_h, out_w, 2}, TinyTflite::kFloat32, 0, "output");
   m.op(TinyTflite::kConv2d, {in, w}, {out}, TinyTflite::conv_options(same, stride));
   return m.finish({in}, {out});
@@ -111,10 +113,12 @@ TEST(Network, AcceptsTheOutputSizesTfliteDefinesForSameAndValidPadding) {
 TEST(Network, RefusesAnOutputDeclaredOtherThanTheOperatorComputes) {
   auto n = network_of(conv3x3_model(false, 2, 3, 3));
   ASSERT_FALSE(n.ok());
-  EXPECT_EQ(n.error(), "operator 0 (CONV_2D): computes [1,2,2,2] but its output is declared [1,3,3,2]");
+  EXPECT_EQ(n.error(),
+            "operator 0 (CONV_2D): computes [1,2,2,2] but its output is declared [1,3,3,2]");
   n = network_of(conv3x3_model(true, 0, 5, 5));
   ASSERT_FALSE(n.ok());
-  EXPECT_EQ(n.error(), "operator 0 (CONV_2D): a stride, dilation, window or depth multiplier below 1");
+  EXPECT_EQ(n.error(),
+            "operator 0 (CONV_2D): a stride, dilation, window or depth multiplier below 1");
 }
 
 TEST(Network, RefusesAnAdditionOfShapesThatDoNotBroadcast) {
@@ -151,7 +155,8 @@ TEST(Network, GivesTheSameOutputOnOneThreadAndOnTwo) {
   ASSERT_TRUE((*one)->run().ok());
   ASSERT_TRUE((*two)->run().ok());
   const auto a = (*one)->output(0), b = (*two)->output(0);
-  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], 1e-4f * (1 + std::abs(a[i]))) << i;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    EXPECT_NEAR(a[i], b[i], 1e-4f * (1 + std::abs(a[i]))) << i;
 }
 
 }  // namespace

@@ -1,10 +1,10 @@
 // The network's region: alignment, and the maps between it and the image.
 #include "mocap/core/keypoints/region.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <numbers>
+
+#include <gtest/gtest.h>
 
 namespace mocap::keypoints {
 namespace {
@@ -27,7 +27,8 @@ TEST(Region, TheHeadEndComesOutOnTopOfTheTensor) {
 
 TEST(Region, ImageAndTensorMapsAreInverse) {
   const Region r{{320.5f, 241.0f}, 300.0f, 0.7f};
-  for (const Eigen::Vector2f& p : {Eigen::Vector2f(0, 0), Eigen::Vector2f(255, 3), Eigen::Vector2f(17.25f, 200)}) {
+  for (const Eigen::Vector2f& p :
+       {Eigen::Vector2f(0, 0), Eigen::Vector2f(255, 3), Eigen::Vector2f(17.25f, 200)}) {
     const Eigen::Vector2f back = image_to_tensor(r, tensor_to_image(r, p, 256), 256);
     EXPECT_NEAR(back.x(), p.x(), 1e-3);
     EXPECT_NEAR(back.y(), p.y(), 1e-3);

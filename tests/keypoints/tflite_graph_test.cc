@@ -1,12 +1,12 @@
 // Reading .tflite files: the shipped networks, weights converted and densified, and bad files.
 #include "mocap/core/keypoints/tflite_graph.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <random>
+
+#include <gtest/gtest.h>
 
 #include "keypoint_models.h"
 #include "tiny_models.h"
@@ -17,13 +17,15 @@ namespace {
 using test::TinyTflite;
 
 int count(const Graph& g, OpKind kind) {
-  return static_cast<int>(std::count_if(g.ops.begin(), g.ops.end(), [&](const GraphOp& o) { return o.kind == kind; }));
+  return static_cast<int>(
+      std::count_if(g.ops.begin(), g.ops.end(), [&](const GraphOp& o) { return o.kind == kind; }));
 }
 
 TEST(TfliteGraph, ReadsTheShippedLandmarkNetworkWithItsFiveHeads) {
   const Graph g = test::shipped_graph("pose_landmark_lite.tflite");
   ASSERT_EQ(g.inputs.size(), 1u);
-  EXPECT_EQ(g.tensors[static_cast<std::size_t>(g.inputs[0])].shape, (std::vector<int>{1, 256, 256, 3}));
+  EXPECT_EQ(g.tensors[static_cast<std::size_t>(g.inputs[0])].shape,
+            (std::vector<int>{1, 256, 256, 3}));
   ASSERT_EQ(g.outputs.size(), 5u);
   EXPECT_EQ(g.tensors[static_cast<std::size_t>(g.outputs[0])].shape, (std::vector<int>{1, 195}));
   EXPECT_EQ(g.tensors[static_cast<std::size_t>(g.outputs[1])].shape, (std::vector<int>{1, 1}));
@@ -35,13 +37,15 @@ TEST(TfliteGraph, ReadsTheShippedLandmarkNetworkWithItsFiveHeads) {
     if (op.kind == OpKind::conv_2d) {
       const GraphTensor& w = g.tensors[static_cast<std::size_t>(op.inputs[1])];
       ASSERT_EQ(w.values.size(), w.elements()) << w.name;
-      EXPECT_TRUE(std::all_of(w.values.begin(), w.values.end(), [](float v) { return std::isfinite(v); }));
+      EXPECT_TRUE(
+          std::all_of(w.values.begin(), w.values.end(), [](float v) { return std::isfinite(v); }));
     }
 }
 
 TEST(TfliteGraph, ReadsTheShippedDetectorAndDensifiesItsSparseWeights) {
   const Graph g = test::shipped_graph("pose_detection.tflite");
-  EXPECT_EQ(g.tensors[static_cast<std::size_t>(g.inputs[0])].shape, (std::vector<int>{1, 224, 224, 3}));
+  EXPECT_EQ(g.tensors[static_cast<std::size_t>(g.inputs[0])].shape,
+            (std::vector<int>{1, 224, 224, 3}));
   EXPECT_EQ(g.ops.size(), 109u);  // 144 DEQUANTIZE and 38 DENSIFY folded
   EXPECT_EQ(count(g, OpKind::concatenation), 2);
   EXPECT_EQ(count(g, OpKind::depth_to_space), 3);
@@ -72,7 +76,8 @@ TEST(TfliteGraph, RefusesSparseIndicesOutsideTheTensor) {
   const auto bytes = test::sparse_conv_model({{0, 2, 3}, {0, 7, 1}}, {1.5f, -2.0f, 0.25f});
   auto g = read_tflite(bytes);
   ASSERT_FALSE(g.ok());
-  EXPECT_NE(g.error().find("tensor 1: a sparse index is outside the tensor"), std::string::npos) << g.error();
+  EXPECT_NE(g.error().find("tensor 1: a sparse index is outside the tensor"), std::string::npos)
+      << g.error();
 }
 
 TEST(TfliteGraph, RefusesSparseDataShorterThanItsIndices) {
@@ -136,7 +141,8 @@ TEST(TfliteGraph, RefusesWhatIsNotAModel) {
 TEST(TfliteGraph, RefusesEveryTruncationOfTheShippedNetwork) {
   const auto bytes = test::file_bytes(test::model_path("pose_landmark_lite.tflite"));
   ASSERT_GT(bytes.size(), 1000000u);
-  for (std::size_t size : {std::size_t{8}, std::size_t{100}, std::size_t{4096}, bytes.size() / 2, bytes.size() - 1}) {
+  for (std::size_t size :
+       {std::size_t{8}, std::size_t{100}, std::size_t{4096}, bytes.size() / 2, bytes.size() - 1}) {
     auto g = read_tflite(std::span(bytes.data(), size));
     EXPECT_FALSE(g.ok()) << size << " bytes read as a model";
   }
@@ -175,10 +181,12 @@ TEST(TfliteGraph, TheFuzzSeedsAreTheTinyModels) {
     const std::string path = std::string(MOCAP_SOURCE_DIR) + "/fuzz/seeds/tflite/" + name;
     if (out) {
       std::ofstream(std::string(out) + "/" + name, std::ios::binary)
-          .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+          .write(reinterpret_cast<const char*>(bytes.data()),
+                 static_cast<std::streamsize>(bytes.size()));
       continue;
     }
-    EXPECT_EQ(test::file_bytes(path), bytes) << path << " is not what tests/support/tiny_models.h builds";
+    EXPECT_EQ(test::file_bytes(path), bytes)
+        << path << " is not what tests/support/tiny_models.h builds";
   }
 }
 

@@ -9,7 +9,8 @@ namespace mocap::test {
 // A 1x2x2x3 input through a 1x1 convolution (2 outputs, bias 0.5 and -0.5, SAME) whose fp16
 // filter [2, 3] is stored sparse (CSR: `csr`, its stored values `stored`), behind DENSIFY and
 // DEQUANTIZE as in the shipped detector.
-inline std::vector<std::uint8_t> sparse_conv_model(TinyTflite::Csr csr, const std::vector<float>& stored) {
+inline std::vector<std::uint8_t> sparse_conv_model(TinyTflite::Csr csr,
+                                                   const std::vector<float>& stored) {
   TinyTflite m;
   const int in = m.tensor({1, 2, 2, 3}, TinyTflite::kFloat32, 0, "input");
   const int w16 = m.tensor({2, 3}, TinyTflite::kFloat16, m.halves(stored), "w16", &csr);

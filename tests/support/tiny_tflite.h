@@ -3,8 +3,6 @@
 // its fields (what core keypoints/tflite_graph.cc reads). Header-only; uses FlatBuffers' builder.
 #pragma once
 
-#include <flatbuffers/flatbuffers.h>
-
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -12,6 +10,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <flatbuffers/flatbuffers.h>
 
 namespace mocap::test {
 
@@ -35,8 +34,17 @@ class TinyTflite {
   using Options = TfliteOptions;
   using Csr = TfliteCsr;
   // TFLite numbers (schema.fbs).
-  enum : int { kAdd = 0, kConcatenation = 2, kConv2d = 3, kDepthToSpace = 5, kDequantize = 6,
-               kMul = 18, kReshape = 22, kPad = 34, kDensify = 124 };
+  enum : int {
+    kAdd = 0,
+    kConcatenation = 2,
+    kConv2d = 3,
+    kDepthToSpace = 5,
+    kDequantize = 6,
+    kMul = 18,
+    kReshape = 22,
+    kPad = 34,
+    kDensify = 124
+  };
   enum : std::int8_t { kFloat32 = 0, kFloat16 = 1, kInt32 = 2 };
   TinyTflite() { buffers_.emplace_back(); }  // buffer 0: the empty one
 
@@ -64,7 +72,8 @@ class TinyTflite {
   }
   int tensor(std::vector<int> shape, std::int8_t type, int buffer_index, std::string name,
              const Csr* csr = nullptr) {
-    tensors_.push_back({std::move(shape), type, buffer_index, std::move(name), csr ? *csr : Csr{}, csr != nullptr});
+    tensors_.push_back({std::move(shape), type, buffer_index, std::move(name), csr ? *csr : Csr{},
+                        csr != nullptr});
     return static_cast<int>(tensors_.size() - 1);
   }
   void op(int code, std::vector<int> inputs, std::vector<int> outputs, Options options = {}) {
@@ -83,13 +92,15 @@ class TinyTflite {
   static Options add_options(int activation = 0) { return {11, {{0, activation, 1}}}; }
   static Options concat_options(int axis) { return {10, {{0, axis, 4}, {1, 0, 1}}}; }
 
-  std::vector<std::uint8_t> finish(const std::vector<int>& inputs, const std::vector<int>& outputs) {
+  std::vector<std::uint8_t> finish(const std::vector<int>& inputs,
+                                   const std::vector<int>& outputs) {
     flatbuffers::FlatBufferBuilder b;
     using flatbuffers::Offset;
     using flatbuffers::uoffset_t;
     std::vector<Offset<void>> buffers;
     for (const auto& bytes : buffers_) {
-      const auto data = bytes.empty() ? Offset<flatbuffers::Vector<std::uint8_t>>() : b.CreateVector(bytes);
+      const auto data =
+          bytes.empty() ? Offset<flatbuffers::Vector<std::uint8_t>>() : b.CreateVector(bytes);
       const uoffset_t start = b.StartTable();
       if (!bytes.empty()) b.AddOffset(slot(0), data);
       buffers.push_back(Offset<void>(b.EndTable(start)));
@@ -185,7 +196,9 @@ class TinyTflite {
   }
 
  private:
-  static flatbuffers::voffset_t slot(int i) { return static_cast<flatbuffers::voffset_t>(4 + 2 * i); }
+  static flatbuffers::voffset_t slot(int i) {
+    return static_cast<flatbuffers::voffset_t>(4 + 2 * i);
+  }
   struct Tensor {
     std::vector<int> shape;
     std::int8_t type;

@@ -52,7 +52,10 @@ TEST(Occlusion, HandBehindTheTorsoIsPredictedThenFoundAgain) {
   for (int i = 4; i >= 0; --i) run(right_arm_across(0.25f * static_cast<float>(i), -60));
   EXPECT_EQ(run(right_arm_across(0, -60)), PartStatus::found);
   EXPECT_EQ(out.joints.flags[index(Joint::right_wrist)], JointFlag::seen);
-  EXPECT_LT((out.joints.joints[index(Joint::right_wrist)] - image_of(test::standing_pose(), Joint::right_wrist)).norm(), 16.0f);
+  EXPECT_LT((out.joints.joints[index(Joint::right_wrist)] -
+             image_of(test::standing_pose(), Joint::right_wrist))
+                .norm(),
+            16.0f);
 }
 
 // The left hand raised across the face, in front of it (z > head's) or behind it.
@@ -77,7 +80,9 @@ TEST(Occlusion, HandAcrossTheFaceIsSplitFromIt) {
       const Joints3 pose = left_hand_at_face(0.1f * static_cast<float>(i), z);
       ASSERT_TRUE(tracker->track(test::bgr_view(scene.draw(pose, i)), out).ok());
       merged_frames += tracker->parts().part(Part::head).merged;
-      EXPECT_LT((tracker->parts().part(Part::head).ellipse.centre - image_of(pose, Joint::head)).norm(), 20.0f)
+      EXPECT_LT(
+          (tracker->parts().part(Part::head).ellipse.centre - image_of(pose, Joint::head)).norm(),
+          20.0f)
           << "frame " << i << " z " << z;
       EXPECT_NE(tracker->parts().part(Part::head).status, PartStatus::lost);
     }
@@ -85,7 +90,9 @@ TEST(Occlusion, HandAcrossTheFaceIsSplitFromIt) {
       EXPECT_GT(merged_frames, 2);
       EXPECT_EQ(tracker->parts().part(Part::left_hand).status, PartStatus::found);
       const Joints3 last = left_hand_at_face(1, z);
-      EXPECT_LT((out.joints.joints[index(Joint::left_wrist)] - image_of(last, Joint::left_wrist)).norm(), 20.0f);
+      EXPECT_LT(
+          (out.joints.joints[index(Joint::left_wrist)] - image_of(last, Joint::left_wrist)).norm(),
+          20.0f);
     }
   }
 }

@@ -15,11 +15,11 @@ class SmallFoot : public ::testing::Test {
   void step(int right_foot_x) {
     skin_mask_.setTo(0);
     gold_mask_.setTo(0);
-    cv::circle(skin_mask_, {160, 50}, 15, 1, cv::FILLED);                     // face
-    cv::rectangle(skin_mask_, cv::Rect(100, 120, 16, 16), 1, cv::FILLED);    // hands
+    cv::circle(skin_mask_, {160, 50}, 15, 1, cv::FILLED);                  // face
+    cv::rectangle(skin_mask_, cv::Rect(100, 120, 16, 16), 1, cv::FILLED);  // hands
     cv::rectangle(skin_mask_, cv::Rect(205, 120, 16, 16), 1, cv::FILLED);
-    cv::rectangle(gold_mask_, cv::Rect(140, 138, 41, 9), 1, cv::FILLED);     // belt
-    cv::rectangle(skin_mask_, cv::Rect(170, 220, 10, 6), 1, cv::FILLED);     // left foot
+    cv::rectangle(gold_mask_, cv::Rect(140, 138, 41, 9), 1, cv::FILLED);  // belt
+    cv::rectangle(skin_mask_, cv::Rect(170, 220, 10, 6), 1, cv::FILLED);  // left foot
     cv::rectangle(skin_mask_, cv::Rect(right_foot_x, 222, 5, 5), 1, cv::FILLED);
     skin_.label(skin_mask_.data, kW, kH, options_.min_blob_cells);
     gold_.label(gold_mask_.data, kW, kH, options_.min_blob_cells);

@@ -1,5 +1,7 @@
 // The skin-colour model: training, the file format and its errors, and the shipped model's
 // held-out score on the real samples.
+#include "mocap/core/tracking/skin_model.h"
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -7,7 +9,6 @@
 #include <gtest/gtest.h>
 
 #include "mocap/core/tracking/colour_lut.h"
-#include "mocap/core/tracking/skin_model.h"
 #include "mocap/eval/skin_eval.h"
 
 namespace mocap::tracking {
@@ -73,8 +74,8 @@ TEST(SkinSamples, ReadsCsvAndUciAndNamesBadLines) {
 }
 
 TEST(SkinModel, ShippedModelScoresOnTheHeldOutSamples) {
-  const std::string path = std::string(MOCAP_SHARED_DATA_DIR) +
-                           "/skin/uci_skin_segmentation/Skin_NonSkin.txt";
+  const std::string path =
+      std::string(MOCAP_SHARED_DATA_DIR) + "/skin/uci_skin_segmentation/Skin_NonSkin.txt";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "no shared data at " << path;
   std::ifstream in(path);
   std::stringstream text;

@@ -43,7 +43,8 @@ TEST(FixedLagSmoother, ReducesNoiseRejectsAnOutlierAndKeepsItsLag) {
         EXPECT_GE(out.outliers, 1);
         EXPECT_LT((out.joints.joints[0] - truth(60)).norm(), 5.0f);
       }
-      if (out.frame > 20) smooth_err += (out.joints.joints[1] - truth(static_cast<int>(out.frame))).norm();
+      if (out.frame > 20)
+        smooth_err += (out.joints.joints[1] - truth(static_cast<int>(out.frame))).norm();
       ++out_frames;
     }
   }
@@ -68,15 +69,22 @@ TEST(FixedLagSmoother, AJointThatJumpsAndStaysIsFollowedWithinTwoFrames) {
   std::vector<TrackedFrame> outs;
   for (int t = 0; t < 60; ++t) {
     in.frame = t;
-    for (auto& j : in.joints.joints) j = t < 30 ? Eigen::Vector2f(100, 200) : Eigen::Vector2f(250, 80);
+    for (auto& j : in.joints.joints)
+      j = t < 30 ? Eigen::Vector2f(100, 200) : Eigen::Vector2f(250, 80);
     if (smoother.push(in, out)) outs.push_back(out);
   }
   while (smoother.flush(out)) outs.push_back(out);
   ASSERT_EQ(outs.size(), 60u);
   for (int t = 0; t < 29; ++t)  // the past is not dragged toward the jump
-    EXPECT_LT((outs[static_cast<std::size_t>(t)].joints.joints[0] - Eigen::Vector2f(100, 200)).norm(), 1.0f) << t;
+    EXPECT_LT(
+        (outs[static_cast<std::size_t>(t)].joints.joints[0] - Eigen::Vector2f(100, 200)).norm(),
+        1.0f)
+        << t;
   for (int t = 31; t < 60; ++t)
-    EXPECT_LT((outs[static_cast<std::size_t>(t)].joints.joints[0] - Eigen::Vector2f(250, 80)).norm(), 2.0f) << t;
+    EXPECT_LT(
+        (outs[static_cast<std::size_t>(t)].joints.joints[0] - Eigen::Vector2f(250, 80)).norm(),
+        2.0f)
+        << t;
 }
 
 TEST(FixedLagSmoother, LostJointsAreBridged) {
@@ -89,7 +97,8 @@ TEST(FixedLagSmoother, LostJointsAreBridged) {
     in.frame = t;
     const bool gone = t >= 10 && t < 15;
     in.joints.flags.fill(gone ? JointFlag::lost : JointFlag::seen);
-    for (auto& j : in.joints.joints) j = gone ? Eigen::Vector2f(0, 0) : Eigen::Vector2f(100 + 3.0f * static_cast<float>(t), 50);
+    for (auto& j : in.joints.joints)
+      j = gone ? Eigen::Vector2f(0, 0) : Eigen::Vector2f(100 + 3.0f * static_cast<float>(t), 50);
     if (smoother.push(in, out) && out.frame >= 10 && out.frame < 15) {
       EXPECT_NEAR(out.joints.joints[2].x(), 100 + 3.0f * static_cast<float>(out.frame), 1.5f);
     }

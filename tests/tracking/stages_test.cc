@@ -83,7 +83,10 @@ TEST(CellMasks, I420GivesTheSameMasksAsBgr) {
   ASSERT_GT(skin_cells, 500);
   EXPECT_GT(static_cast<double>(same) / skin_cells, 0.93);  // LUT bins differ slightly
   for (int j = 0; j < kUpperJointCount; ++j)
-    EXPECT_LT((ra.joints.joints[static_cast<std::size_t>(j)] - rb.joints.joints[static_cast<std::size_t>(j)]).norm(), 3.0f)
+    EXPECT_LT((ra.joints.joints[static_cast<std::size_t>(j)] -
+               rb.joints.joints[static_cast<std::size_t>(j)])
+                  .norm(),
+              3.0f)
         << joint_name(static_cast<Joint>(j));
 }
 
@@ -122,7 +125,8 @@ TEST(Blobs, LabelsComponentsWithTheirMomentsLargestFirst) {
   EXPECT_NEAR(disc.centre.y(), 2 * 50 + 0.5f, 0.3f);
   EXPECT_NEAR(labeller.blob(0).moments.n, cv::countNonZero(m(cv::Rect(15, 25, 50, 50))), 0.5);
   const Ellipse el = ellipse_of(labeller.blob(1).moments);
-  EXPECT_NEAR(std::atan2(el.axis.y(), el.axis.x()) * 180 / M_PI, el.axis.x() > 0 ? 30.0 : -150.0, 2.0);
+  EXPECT_NEAR(std::atan2(el.axis.y(), el.axis.x()) * 180 / M_PI, el.axis.x() > 0 ? 30.0 : -150.0,
+              2.0);
   // A uniform ellipse of semi-axes (a, b) has variance a^2 / 4 along a: here a = 30 cells = 60 px.
   EXPECT_NEAR(std::sqrt(el.major) * 2, 60.0f, 2.0f);
   EXPECT_EQ(labeller.blob(2).min_x, 70);
@@ -154,12 +158,13 @@ TEST(Parts, LabelsHeadHandsBeltAndFeetByWhereTheyAre) {
     EXPECT_LT((parts.part(p).ellipse.centre - mid).norm(), tol) << part_name(p);
   };
   near(Part::head, Joint::head, Joint::head, 12);
-  near(Part::left_hand, Joint::left_elbow, Joint::left_wrist, 25);   // the hand lies beyond
+  near(Part::left_hand, Joint::left_elbow, Joint::left_wrist, 25);  // the hand lies beyond
   near(Part::right_hand, Joint::right_elbow, Joint::right_wrist, 25);
   near(Part::belt, Joint::left_hip, Joint::right_hip, 15);
   near(Part::left_foot, Joint::left_ankle, Joint::left_ankle, 15);
   near(Part::right_foot, Joint::right_ankle, Joint::right_ankle, 15);
-  EXPECT_GT(parts.part(Part::left_hand).ellipse.centre.x(), parts.part(Part::right_hand).ellipse.centre.x());
+  EXPECT_GT(parts.part(Part::left_hand).ellipse.centre.x(),
+            parts.part(Part::right_hand).ellipse.centre.x());
 }
 
 TEST(Joints, EllipseEndsAndShoulderHeuristicLandNearTheTruth) {
@@ -170,23 +175,29 @@ TEST(Joints, EllipseEndsAndShoulderHeuristicLandNearTheTruth) {
   TrackedFrame out;
   ASSERT_TRUE(tracker->track(test::bgr_view(scene.draw(pose)), out).ok());
   // Default (anthropometric) offsets: within a body part's width.
-  for (Joint j : {Joint::head, Joint::neck, Joint::left_shoulder, Joint::right_shoulder,
-                  Joint::left_elbow, Joint::right_elbow, Joint::left_wrist, Joint::right_wrist,
-                  Joint::waist})
-    EXPECT_LT((out.joints.joints[static_cast<std::size_t>(index(j))] - image_of(pose, j)).norm(), 16.0f)
+  for (Joint j :
+       {Joint::head, Joint::neck, Joint::left_shoulder, Joint::right_shoulder, Joint::left_elbow,
+        Joint::right_elbow, Joint::left_wrist, Joint::right_wrist, Joint::waist})
+    EXPECT_LT((out.joints.joints[static_cast<std::size_t>(index(j))] - image_of(pose, j)).norm(),
+              16.0f)
         << joint_name(j);
   // Calibrated on this pose, a moved pose is tracked to a few pixels.
   Joints2 truth;
-  for (int k = 0; k < kJointCount; ++k) truth[static_cast<std::size_t>(k)] = image_of(pose, static_cast<Joint>(k));
+  for (int k = 0; k < kJointCount; ++k)
+    truth[static_cast<std::size_t>(k)] = image_of(pose, static_cast<Joint>(k));
   ASSERT_TRUE(tracker->calibrate(truth));
   Joints3 moved = pose;
   for (auto& p : moved) p += Eigen::Vector3f(12, -6, 0);  // 12 px right, 6 px down
-  test::put(moved, Joint::left_wrist, 440, 250, 10);         // and the left forearm raised a bit
+  test::put(moved, Joint::left_wrist, 440, 250, 10);      // and the left forearm raised a bit
   ASSERT_TRUE(tracker->track(test::bgr_view(scene.draw(moved, 1)), out).ok());
   for (int k = 0; k < kUpperJointCount; ++k)
-    EXPECT_LT((out.joints.joints[static_cast<std::size_t>(k)] - image_of(moved, static_cast<Joint>(k))).norm(), 7.0f)
+    EXPECT_LT(
+        (out.joints.joints[static_cast<std::size_t>(k)] - image_of(moved, static_cast<Joint>(k)))
+            .norm(),
+        7.0f)
         << joint_name(static_cast<Joint>(k));
-  for (int k = 0; k < kUpperJointCount; ++k) EXPECT_EQ(out.joints.flags[static_cast<std::size_t>(k)], JointFlag::seen);
+  for (int k = 0; k < kUpperJointCount; ++k)
+    EXPECT_EQ(out.joints.flags[static_cast<std::size_t>(k)], JointFlag::seen);
 }
 
 TEST(Tracker, RejectsBadInputClearly) {

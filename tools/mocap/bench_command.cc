@@ -76,32 +76,39 @@ int run_bench_command(BenchArgs& a) {
 }  // namespace
 
 Command add_bench_command(CLI::App& app) {
-  auto* bench = app.add_subcommand("bench", "Performance report: the pose network's and the "
-                                            "decoder's cost per frame (one thread unless "
-                                            "--threads), fast vs exhaustive, allocations per frame");
+  auto* bench = app.add_subcommand("bench",
+                                   "Performance report: the pose network's and the "
+                                   "decoder's cost per frame (one thread unless "
+                                   "--threads), fast vs exhaustive, allocations per frame");
   auto a = std::make_shared<BenchArgs>();
-  bench->add_option("--bvh", a->bvh,
-                    "BVH clip to decode (default: the bundled CMU 05_02 dance clip)")
+  bench
+      ->add_option("--bvh", a->bvh,
+                   "BVH clip to decode (default: the bundled CMU 05_02 dance clip)")
       ->check(CLI::ExistingFile);
   bench->add_option("--cost", a->cost, "depth_change | velocity | angular | hmm")
       ->check(CLI::IsMember({"depth_change", "velocity", "angular", "hmm"}));
   bench->add_option("--lag", a->bo.lag, "decoder lag, frames")->check(CLI::Range(0, 100000));
   bench->add_option("--repeats", a->bo.repeats, "best of N runs")->check(CLI::Range(1, 1000));
-  bench->add_option("--exhaustive-frames", a->bo.exhaustive_frames,
-                    "frames on which the exhaustive decoder is timed")
+  bench
+      ->add_option("--exhaustive-frames", a->bo.exhaustive_frames,
+                   "frames on which the exhaustive decoder is timed")
       ->check(CLI::Range(1, 1000000));
-  bench->add_option("--prior", a->prior_path,
-                    "learned pose prior file (e.g. data/prior/cmu_pose_prior.bin)")
+  bench
+      ->add_option("--prior", a->prior_path,
+                   "learned pose prior file (e.g. data/prior/cmu_pose_prior.bin)")
       ->check(CLI::ExistingFile);
   bench->add_flag("--anatomy", a->anatomy, "add the anatomical priors");
-  bench->add_flag("--no-evidence", [a](std::int64_t) { a->bo.evidence = false; },
-                  "push no simulated occlusion cues");
+  bench->add_flag(
+      "--no-evidence", [a](std::int64_t) { a->bo.evidence = false; },
+      "push no simulated occlusion cues");
   bench->add_flag("--scale-evidence", a->bo.scale_evidence,
                   "also push simulated scale cues (head, hands, feet against the belt; 3 m, 5%)");
-  bench->add_flag("--clamp", [a](std::int64_t) { a->bo.continuous_depth = false; },
-                  "the paper's clamped depth instead of the depth smoother");
-  bench->add_option("--reacquire", a->bo.reacquire_nats,
-                    "nats for a link to change sign in any transition (inf: off)")
+  bench->add_flag(
+      "--clamp", [a](std::int64_t) { a->bo.continuous_depth = false; },
+      "the paper's clamped depth instead of the depth smoother");
+  bench
+      ->add_option("--reacquire", a->bo.reacquire_nats,
+                   "nats for a link to change sign in any transition (inf: off)")
       ->check(CLI::Range(0.0, std::numeric_limits<double>::infinity()));
   bench
       ->add_option("--max-flips", a->bo.max_flips_per_transition,
@@ -112,8 +119,9 @@ Command add_bench_command(CLI::App& app) {
           "--resolution", [a](float share) { a->bo.resolution_share = share; }, resolution_help())
       ->check(CLI::Range(0.0, 4.0));
   a->network.add_to(*bench, false);
-  bench->add_option("--keypoint-frames", a->keypoint_frames,
-                    "simulated-camera frames the pose network is timed on")
+  bench
+      ->add_option("--keypoint-frames", a->keypoint_frames,
+                   "simulated-camera frames the pose network is timed on")
       ->check(CLI::Range(2, 100000));
   bench->add_flag("--json", a->json, "print JSON");
   return {bench, [a] { return run_bench_command(*a); }};

@@ -59,13 +59,15 @@ int run_eval_command(EvalArgs& a) {
 }  // namespace
 
 Command add_eval_command(CLI::App& app) {
-  auto* eval = app.add_subcommand("eval", "Reconstruct a BVH clip from its 2D projection and "
-                                          "measure the result against the clip");
+  auto* eval = app.add_subcommand("eval",
+                                  "Reconstruct a BVH clip from its 2D projection and "
+                                  "measure the result against the clip");
   auto a = std::make_shared<EvalArgs>();
   auto& eo = a->eo;
   eval->add_option("--bvh", a->bvh, "BVH file")->required()->check(CLI::ExistingFile);
-  eval->add_option("--map", a->map_path, "JSON object: model joint name -> BVH joint name "
-                                         "(\"X:end\" = End Site of X)")
+  eval->add_option("--map", a->map_path,
+                   "JSON object: model joint name -> BVH joint name "
+                   "(\"X:end\" = End Site of X)")
       ->check(CLI::ExistingFile);
   eval->add_option("--body", a->body, "upper | full")->check(CLI::IsMember({"upper", "full"}));
   eval->add_option("--noise", eo.scene.noise_px, "2D noise, px (std. dev.)")
@@ -173,10 +175,12 @@ Command add_eval_command(CLI::App& app) {
   eval->add_option("--scale-weight", eo.decoder.scale_evidence_weight,
                    "weight of the scale cues' cost in the decoder")
       ->check(CLI::Range(0.0, 1e6));
-  eval->add_flag("--no-limits", [a](std::int64_t) { a->eo.decoder.joint_limits = false; },
-                 "no joint-limit constraints");
-  eval->add_flag("--no-collisions", [a](std::int64_t) { a->eo.decoder.collisions = false; },
-                 "no collision constraints");
+  eval->add_flag(
+      "--no-limits", [a](std::int64_t) { a->eo.decoder.joint_limits = false; },
+      "no joint-limit constraints");
+  eval->add_flag(
+      "--no-collisions", [a](std::int64_t) { a->eo.decoder.collisions = false; },
+      "no collision constraints");
   a->priors.add_to(*eval);
   eval->add_flag(
       "--no-prior-adapt", [a](std::int64_t) { a->eo.adapt_prior = false; },
@@ -193,8 +197,8 @@ Command add_eval_command(CLI::App& app) {
                    "with --init truth: the prior terms adapted, as link names (neck-head, "
                    "neck-left_shoulder, ...; neck-waist is the trunk's lean), comma-separated")
       ->delimiter(',');
-  eval->add_flag("--no-baselines", [a](std::int64_t) { a->eo.baselines = false; },
-                 "skip the baselines");
+  eval->add_flag(
+      "--no-baselines", [a](std::int64_t) { a->eo.baselines = false; }, "skip the baselines");
   eval->add_flag("--sign-timeline", a->eo.sign_timeline,
                  "add sign_timeline to the JSON: per frame, one character per link ('.' near the "
                  "image plane, '+'/'-' right toward/away, 'X'/'x' wrong where the truth is "

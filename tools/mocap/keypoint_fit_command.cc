@@ -30,8 +30,8 @@ std::string cpp_initializers(const keypoints::KeypointJointModel& m) {
   std::string s = "{{";
   char item[64];
   for (int j = 0; j < kJointCount; ++j) {
-    std::snprintf(item, sizeof item, "%s{%.4ff, %.4ff}", j ? ", " : "", m.offset[static_cast<std::size_t>(j)].a,
-                  m.offset[static_cast<std::size_t>(j)].b);
+    std::snprintf(item, sizeof item, "%s{%.4ff, %.4ff}", j ? ", " : "",
+                  m.offset[static_cast<std::size_t>(j)].a, m.offset[static_cast<std::size_t>(j)].b);
     s += item;
   }
   std::snprintf(item, sizeof item, "}}; depth {%.4ff, %.2ff}", m.depth.scale, m.depth.sigma_px);
@@ -73,8 +73,10 @@ int run_keypoint_fit(KeypointFitArgs& a) {
       nlohmann::json result;
       if (read_file(clips[i], text, error)) {
         auto r = eval::run_track_eval(text, unused_skin, o);
-        if (!r) error = clips[i] + ": " + r.error();
-        else result = std::move(*r);
+        if (!r)
+          error = clips[i] + ": " + r.error();
+        else
+          result = std::move(*r);
       }
       std::lock_guard lock(mutex);
       if (!error.empty()) {
@@ -82,7 +84,8 @@ int run_keypoint_fit(KeypointFitArgs& a) {
         return;
       }
       total.merge(fit);
-      per_clip[o.clip_name] = {{"frames", fit.frames()}, {"found_fraction", result["found_fraction"]},
+      per_clip[o.clip_name] = {{"frames", fit.frames()},
+                               {"found_fraction", result["found_fraction"]},
                                {"error_px_mean", result["raw"]["error_px_mean"]}};
       std::fprintf(stderr, "keypoint-fit: %s (%lld frames)\n", o.clip_name.c_str(), fit.frames());
     }
@@ -93,11 +96,12 @@ int run_keypoint_fit(KeypointFitArgs& a) {
   if (!first_error.empty()) return fail(first_error);
 
   const keypoints::KeypointJointModel fitted =
-      total.solve(network.config.joints, a.limbs ? (1U << kJointCount) - 1 : keypoints::KeypointJointFit::kDerivedJoints);
+      total.solve(network.config.joints,
+                  a.limbs ? (1U << kJointCount) - 1 : keypoints::KeypointJointFit::kDerivedJoints);
   nlohmann::json offsets;
   for (int j = 0; j < kJointCount; ++j)
-    offsets[std::string(joint_name(static_cast<Joint>(j)))] = {fitted.offset[static_cast<std::size_t>(j)].a,
-                                                               fitted.offset[static_cast<std::size_t>(j)].b};
+    offsets[std::string(joint_name(static_cast<Joint>(j)))] = {
+        fitted.offset[static_cast<std::size_t>(j)].a, fitted.offset[static_cast<std::size_t>(j)].b};
   const nlohmann::json out = {{"clips", per_clip},
                               {"frames", total.frames()},
                               {"rms_px_without_offsets", total.rms_without_offsets_px()},

@@ -12,11 +12,11 @@ int main(int argc, char** argv) {
   CLI::App app{"mocap: host tools of the mocapbox motion-capture box"};
   app.require_subcommand(1);
   const std::vector<mocap::cli::Command> commands = {
-      mocap::cli::add_eval_command(app),        mocap::cli::add_bench_command(app),
-      mocap::cli::add_skin_train_command(app),  mocap::cli::add_skin_eval_command(app),
-      mocap::cli::add_track_eval_command(app),  mocap::cli::add_prior_train_command(app),
-      mocap::cli::add_prior_score_command(app), mocap::cli::add_render_command(app),
-      mocap::cli::add_process_command(app),     mocap::cli::add_redecode_command(app),
+      mocap::cli::add_eval_command(app),         mocap::cli::add_bench_command(app),
+      mocap::cli::add_skin_train_command(app),   mocap::cli::add_skin_eval_command(app),
+      mocap::cli::add_track_eval_command(app),   mocap::cli::add_prior_train_command(app),
+      mocap::cli::add_prior_score_command(app),  mocap::cli::add_render_command(app),
+      mocap::cli::add_process_command(app),      mocap::cli::add_redecode_command(app),
       mocap::cli::add_keypoint_fit_command(app),
   };
   CLI11_PARSE(app, argc, argv);

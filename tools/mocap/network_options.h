@@ -13,7 +13,7 @@
 namespace mocap::cli {
 
 struct NetworkOptions {
-  firmware::KeypointsConfig keypoints;  // the box's defaults
+  firmware::KeypointsConfig keypoints;            // the box's defaults
   float measurement_px = 0, acceleration_px = 0;  // the smoother's; 0: the box's
   bool no_heatmap = false, no_depth_cues = false;
   std::string depth_from = "world";

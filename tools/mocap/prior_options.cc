@@ -6,8 +6,9 @@
 namespace mocap::cli {
 
 void PriorOptions::add_to(CLI::App& command) {
-  command.add_option("--prior", prior_path,
-                     "learned pose prior file (e.g. data/prior/cmu_pose_prior.bin); default none")
+  command
+      .add_option("--prior", prior_path,
+                  "learned pose prior file (e.g. data/prior/cmu_pose_prior.bin); default none")
       ->check(CLI::ExistingFile);
   command.add_option("--prior-weight", prior_weight, "weight of the learned prior's nats")
       ->check(CLI::Range(0.0, 100.0));

@@ -79,7 +79,8 @@ int run_prior_score(PriorScoreArgs& a) {
       }
       const auto cost = [&](FlipMask m) {
         const Joints3 pose = pose_from_mask(g, m, body);
-        return (learned ? learned->cost(pose, g) : 0.0f) + (a.anatomy ? anatomy.cost(pose, g) : 0.0f);
+        return (learned ? learned->cost(pose, g) : 0.0f) +
+               (a.anatomy ? anatomy.cost(pose, g) : 0.0f);
       };
       const FlipMask truth = mask_from_pose(t, body);
       const float true_cost = cost(truth);

@@ -92,8 +92,9 @@ Command add_prior_train_command(CLI::App& app) {
   cmd->add_option("--fps", a->fps, "rate to resample the clips to")->check(CLI::Range(1.0, 1000.0));
   cmd->add_option("--skip-first", a->skip_first, "frames to drop at the start of each clip")
       ->check(CLI::Range(0, 1000));
-  cmd->add_flag("--no-mirror", [a](std::int64_t) { a->options.mirror = false; },
-                "do not pool left and right");
+  cmd->add_flag(
+      "--no-mirror", [a](std::int64_t) { a->options.mirror = false; },
+      "do not pool left and right");
   return {cmd, [a] { return run_prior_train(*a); }};
 }
 

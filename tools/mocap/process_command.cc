@@ -1,8 +1,9 @@
 // `mocap process VIDEO --out DIR`: the box's pipeline on a recorded video (the configured tracker,
 // the pose network by default, its fixed-lag smoother, the take pipeline and the take writer,
-// through the same TakeRecorder as the box), writing one take in the box's layout (take.json, joints2d.csv, joints3d.csv, take.bvh,
-// review video). Frame 0 is the video's first frame. `--truth CSV` (from `mocap render --truth`)
-// also scores the take's 2D joints against it (truth_eval.json in the take).
+// through the same TakeRecorder as the box), writing one take in the box's layout (take.json,
+// joints2d.csv, joints3d.csv, take.bvh, review video). Frame 0 is the video's first frame. `--truth
+// CSV` (from `mocap render --truth`) also scores the take's 2D joints against it (truth_eval.json
+// in the take).
 #include <unistd.h>
 
 #include <algorithm>
@@ -74,8 +75,8 @@ Result<cv::Mat> background(const ProcessArgs& a, const platform::VideoFileInfo& 
     if (image.empty()) return Error{a.background + ": cannot read the background picture"};
     if (image.cols != info.width || image.rows != info.height)
       return Error{a.background + ": the background is " + std::to_string(image.cols) + "x" +
-                   std::to_string(image.rows) + ", the video " + std::to_string(info.width) +
-                   "x" + std::to_string(info.height)};
+                   std::to_string(image.rows) + ", the video " + std::to_string(info.width) + "x" +
+                   std::to_string(info.height)};
     return image;
   }
   cv::VideoCapture capture(a.video);
@@ -84,7 +85,8 @@ Result<cv::Mat> background(const ProcessArgs& a, const platform::VideoFileInfo& 
   std::vector<cv::Mat> samples;
   cv::Mat frame;
   for (long f = 0; capture.read(frame) && !frame.empty(); ++f)
-    if (f % step == 0 && static_cast<long>(samples.size()) < kSamples) samples.push_back(frame.clone());
+    if (f % step == 0 && static_cast<long>(samples.size()) < kSamples)
+      samples.push_back(frame.clone());
   if (samples.empty()) return Error{a.video + ": no frame to learn the background from"};
   cv::Mat median(samples[0].size(), samples[0].type());
   std::vector<std::uint8_t> values(samples.size());
@@ -124,7 +126,8 @@ int run_process(const ProcessArgs& a) {
   if (!a.tracker.empty()) {
     if (a.tracker != "network" && a.tracker != "skin")
       return fail("--tracker: network or skin, not '" + a.tracker + "'");
-    config.tracker = a.tracker == "skin" ? firmware::TrackerKind::skin : firmware::TrackerKind::network;
+    config.tracker =
+        a.tracker == "skin" ? firmware::TrackerKind::skin : firmware::TrackerKind::network;
   }
   if (a.threads > 0) config.keypoints.threads = a.threads;
   auto models = firmware::load_box_models(config);
@@ -136,7 +139,8 @@ int run_process(const ProcessArgs& a) {
     if (!hall) return fail(hall.error());
     if (auto s = skin->learn_background(bgr_view(*hall)); !s) return fail(s.error());
   } else if (!a.background.empty()) {
-    std::fprintf(stderr, "mocap process: --background is the skin tracker's; the pose network needs none\n");
+    std::fprintf(
+        stderr, "mocap process: --background is the skin tracker's; the pose network needs none\n");
   }
 
   firmware::WriterOptions wo;
@@ -171,9 +175,10 @@ int run_process(const ProcessArgs& a) {
   }
   const long frames = static_cast<long>(recorder.frames());
   const std::string video_error = (*camera)->at_end() ? "" : (*camera)->error();
-  recorder.finish(source->get(), {{"stop_reason", video_error.empty() ? "end_of_video" : "video_error"},
-                             {"dropped_frames", 0},
-                             {"frames_seen", frames}});
+  recorder.finish(source->get(),
+                  {{"stop_reason", video_error.empty() ? "end_of_video" : "video_error"},
+                   {"dropped_frames", 0},
+                   {"frames_seen", frames}});
   progress(frames, std::max(total, frames));
   if (::isatty(STDERR_FILENO)) std::fputc('\n', stderr);
   writer.wait_idle();
@@ -186,7 +191,8 @@ int run_process(const ProcessArgs& a) {
     if (!score) return fail(score.error());
     (*score)["truth"] = a.truth;
     std::ofstream(dir + "/truth_eval.json") << score->dump(2) << "\n";
-    std::fprintf(stderr, "mocap process: 2D joints against %s: %.1f px mean, %.1f px p95 (%ld frames)\n",
+    std::fprintf(stderr,
+                 "mocap process: 2D joints against %s: %.1f px mean, %.1f px p95 (%ld frames)\n",
                  a.truth.c_str(), (*score)["error_px_mean"].get<double>(),
                  (*score)["error_px_p95"].get<double>(), (*score)["frames"].get<long>());
   }

@@ -207,8 +207,9 @@ Command add_render_command(CLI::App& app) {
       ->check(CLI::Range(0.0, 0.5));
   render->add_flag("--calibrate", a->calibrate, "stand in the T-pose for 1 s first, as the box");
   render->add_option("--png", a->png, "also write one frame as a PNG");
-  render->add_option("--empty-hall", a->empty_hall,
-                     "also write the hall without the dancer as a PNG (mocap process --background)");
+  render->add_option(
+      "--empty-hall", a->empty_hall,
+      "also write the hall without the dancer as a PNG (mocap process --background)");
   render->add_option("--png-frame", a->png_frame, "which frame --png writes (default 0)")
       ->check(CLI::Range(0, 10000000));
   return {render, [a] { return run_render_command(*a); }};

@@ -31,12 +31,15 @@ int run_skin_eval(const SkinEvalArgs& a) {
 }  // namespace
 
 Command add_skin_eval_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("skin-eval", "Score a skin-colour model on labelled samples: "
-                                              "JSON precision, recall, f1, samples");
+  auto* cmd = app.add_subcommand("skin-eval",
+                                 "Score a skin-colour model on labelled samples: "
+                                 "JSON precision, recall, f1, samples");
   auto a = std::make_shared<SkinEvalArgs>();
-  cmd->add_option("--csv", a->csv, "samples: CSV r,g,b,label (1 skin, 0 not) with a header, or "
-                                   "the UCI Skin_NonSkin.txt format")
-      ->required()->check(CLI::ExistingFile);
+  cmd->add_option("--csv", a->csv,
+                  "samples: CSV r,g,b,label (1 skin, 0 not) with a header, or "
+                  "the UCI Skin_NonSkin.txt format")
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd->add_option("--model", a->model, "model file (default: the shipped data/skin/default.skin)");
   cmd->add_option("--held-out-of", a->held_out_of,
                   "score only every k-th row (index % k == k-1): the rows skin-train --hold-out k "

@@ -44,12 +44,15 @@ int run_skin_train(const SkinTrainArgs& a) {
 }  // namespace
 
 Command add_skin_train_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("skin-train", "Fit the skin-colour model to labelled colour "
-                                               "samples and write the model file");
+  auto* cmd = app.add_subcommand("skin-train",
+                                 "Fit the skin-colour model to labelled colour "
+                                 "samples and write the model file");
   auto a = std::make_shared<SkinTrainArgs>();
-  cmd->add_option("--csv", a->csv, "samples: CSV r,g,b,label (1 skin, 0 not) with a header, or "
-                                   "the UCI Skin_NonSkin.txt format (B G R label, 1 skin, 2 not)")
-      ->required()->check(CLI::ExistingFile);
+  cmd->add_option("--csv", a->csv,
+                  "samples: CSV r,g,b,label (1 skin, 0 not) with a header, or "
+                  "the UCI Skin_NonSkin.txt format (B G R label, 1 skin, 2 not)")
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd->add_option("--out", a->out, "model file to write");
   cmd->add_option("--hold-out", a->hold_out,
                   "hold out every k-th row (index % k == k-1) and score on it")

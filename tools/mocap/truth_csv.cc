@@ -35,8 +35,8 @@ Result<TruthFrames> load_truth_csv(const std::string& path) {
         column(header, std::string(joint_name(static_cast<Joint>(j))) + "_u");
   if (col[0] < 0) return Error{path + ": no head_u column: not a `mocap render --truth` CSV"};
   TruthFrames t;
-  t.body = col[static_cast<std::size_t>(index(Joint::left_hip))] >= 0 ? BodyKind::full
-                                                                      : BodyKind::upper;
+  t.body =
+      col[static_cast<std::size_t>(index(Joint::left_hip))] >= 0 ? BodyKind::full : BodyKind::upper;
   for (int row = 2; std::getline(in, line); ++row) {
     const auto v = cells(line);
     Joints2 f{};
@@ -44,8 +44,9 @@ Result<TruthFrames> load_truth_csv(const std::string& path) {
       const int c = col[static_cast<std::size_t>(j)];
       if (c < 0 || c + 1 >= static_cast<int>(v.size()))
         return Error{path + ": line " + std::to_string(row) + ": too few columns"};
-      f[static_cast<std::size_t>(j)] = {std::strtof(v[static_cast<std::size_t>(c)].c_str(), nullptr),
-                                        std::strtof(v[static_cast<std::size_t>(c) + 1].c_str(), nullptr)};
+      f[static_cast<std::size_t>(j)] = {
+          std::strtof(v[static_cast<std::size_t>(c)].c_str(), nullptr),
+          std::strtof(v[static_cast<std::size_t>(c) + 1].c_str(), nullptr)};
     }
     t.joints.push_back(f);
   }
@@ -75,7 +76,8 @@ Result<nlohmann::json> compare_joints2d(const std::string& joints2d_csv, const T
         return Error{joints2d_csv + ": no " + name + "_x column"};
       const Eigen::Vector2f p(std::strtof(v[static_cast<std::size_t>(cx)].c_str(), nullptr),
                               std::strtof(v[static_cast<std::size_t>(cx) + 1].c_str(), nullptr));
-      const double e = (p - truth.joints[static_cast<std::size_t>(frame)][static_cast<std::size_t>(j)]).norm();
+      const double e =
+          (p - truth.joints[static_cast<std::size_t>(frame)][static_cast<std::size_t>(j)]).norm();
       errors.push_back(e);
       sum += e;
     }

@@ -9,7 +9,8 @@ namespace {
 constexpr bool lower_body(Joint j) { return index(j) >= index(Joint::waist); }
 
 Eigen::Vector2f mid(const PoseLandmarks& l, int a, int b) {
-  return 0.5f * (l.points[static_cast<std::size_t>(a)].image + l.points[static_cast<std::size_t>(b)].image);
+  return 0.5f * (l.points[static_cast<std::size_t>(a)].image +
+                 l.points[static_cast<std::size_t>(b)].image);
 }
 
 }  // namespace
@@ -20,11 +21,21 @@ Eigen::Vector2f mid(const PoseLandmarks& l, int a, int b) {
 // finds for them (up to 0.14 U at the ankles) are the simulated dancer's geometry, not people's:
 // they take the joints 0.7-1.5 px further from MediaPipe heavy's on every real video.
 const std::array<JointOffset, kJointCount> KeypointJointModel::kFittedOffsets = {{
-    {0.0021f, 0.2183f},  // head: the top of the head, above the ears
+    {0.0021f, 0.2183f},    // head: the top of the head, above the ears
     {-0.0084f, -0.0015f},  // neck
-    {}, {}, {}, {}, {}, {},
+    {},
+    {},
+    {},
+    {},
+    {},
+    {},
     {0.0141f, 0.1005f},  // waist: above the hips' midpoint
-    {}, {}, {}, {}, {}, {},
+    {},
+    {},
+    {},
+    {},
+    {},
+    {},
 }};
 // The same command, with and without --depth-from landmarks.
 const DepthCalibration KeypointJointModel::kFittedWorldDepth = {0.8986f, 25.63f};
@@ -39,13 +50,19 @@ JointBases joint_bases(const PoseLandmarks& l) {
   static constexpr std::array<Source, kJointCount> kSource{{
       {lm::left_ear, lm::right_ear},            // head
       {lm::left_shoulder, lm::right_shoulder},  // neck
-      {lm::left_shoulder, lm::left_shoulder},   {lm::right_shoulder, lm::right_shoulder},
-      {lm::left_elbow, lm::left_elbow},         {lm::right_elbow, lm::right_elbow},
-      {lm::left_wrist, lm::left_wrist},         {lm::right_wrist, lm::right_wrist},
+      {lm::left_shoulder, lm::left_shoulder},
+      {lm::right_shoulder, lm::right_shoulder},
+      {lm::left_elbow, lm::left_elbow},
+      {lm::right_elbow, lm::right_elbow},
+      {lm::left_wrist, lm::left_wrist},
+      {lm::right_wrist, lm::right_wrist},
       {lm::left_hip, lm::right_hip},  // waist
-      {lm::left_hip, lm::left_hip},             {lm::right_hip, lm::right_hip},
-      {lm::left_knee, lm::left_knee},           {lm::right_knee, lm::right_knee},
-      {lm::left_ankle, lm::left_ankle},         {lm::right_ankle, lm::right_ankle},
+      {lm::left_hip, lm::left_hip},
+      {lm::right_hip, lm::right_hip},
+      {lm::left_knee, lm::left_knee},
+      {lm::right_knee, lm::right_knee},
+      {lm::left_ankle, lm::left_ankle},
+      {lm::right_ankle, lm::right_ankle},
   }};
   for (int j = 0; j < kJointCount; ++j) {
     const Source s = kSource[static_cast<std::size_t>(j)];
@@ -66,20 +83,22 @@ Joints2 joints_from_bases(const JointBases& b, const KeypointJointModel& model) 
   for (int j = 0; j < kJointCount; ++j) {
     const JointOffset& o = model.offset[static_cast<std::size_t>(j)];
     const Eigen::Vector2f& side = lower_body(static_cast<Joint>(j)) ? b.side_lower : b.side_upper;
-    out[static_cast<std::size_t>(j)] = b.point[static_cast<std::size_t>(j)] + o.a * side + o.b * b.up;
+    out[static_cast<std::size_t>(j)] =
+        b.point[static_cast<std::size_t>(j)] + o.a * side + o.b * b.up;
   }
   return out;
 }
 
-void depth_cues(const JointBases& b, const KeypointJointModel& model, BodyKind body, ImageEvidence& evidence) {
+void depth_cues(const JointBases& b, const KeypointJointModel& model, BodyKind body,
+                ImageEvidence& evidence) {
   for (int l = 0; l < link_count(body); ++l) {
     const Link& k = kLinks[static_cast<std::size_t>(l)];
     ScaleCue cue;
     cue.joint = static_cast<std::int8_t>(index(k.child));
     cue.reference = static_cast<std::int8_t>(index(k.parent));
     // The child nearer than the parent by this much (network depth: smaller is nearer).
-    cue.depth_px = model.depth.scale *
-                   (b.z[static_cast<std::size_t>(index(k.parent))] - b.z[static_cast<std::size_t>(index(k.child))]);
+    cue.depth_px = model.depth.scale * (b.z[static_cast<std::size_t>(index(k.parent))] -
+                                        b.z[static_cast<std::size_t>(index(k.child))]);
     cue.sigma_px = model.depth.sigma_px;
     evidence.add(cue);
   }
@@ -106,9 +125,11 @@ void KeypointJointFit::add(const JointBases& b, const Joints2& truth,
   if (!truth_z) return;
   for (int l = 0; l < kMaxLinks; ++l) {
     const Link& k = kLinks[static_cast<std::size_t>(l)];
-    const auto c = static_cast<std::size_t>(index(k.child)), p = static_cast<std::size_t>(index(k.parent));
-    const double x = static_cast<double>(b.z[p]) - b.z[c];    // network: the child nearer by x
-    const double y = static_cast<double>((*truth_z)[c]) - (*truth_z)[p];  // truth: + toward the camera
+    const auto c = static_cast<std::size_t>(index(k.child)),
+               p = static_cast<std::size_t>(index(k.parent));
+    const double x = static_cast<double>(b.z[p]) - b.z[c];  // network: the child nearer by x
+    const double y =
+        static_cast<double>((*truth_z)[c]) - (*truth_z)[p];  // truth: + toward the camera
     if (!std::isfinite(x) || !std::isfinite(y)) continue;
     depth_xy_ += x * y;
     depth_xx_ += x * x;
@@ -136,15 +157,17 @@ void KeypointJointFit::merge(const KeypointJointFit& o) {
   frames_ += o.frames_;
 }
 
-KeypointJointModel KeypointJointFit::solve(const KeypointJointModel& start, std::uint32_t joints) const {
+KeypointJointModel KeypointJointFit::solve(const KeypointJointModel& start,
+                                           std::uint32_t joints) const {
   KeypointJointModel m = start;
   for (int j = 0; j < kJointCount; ++j) {
     if (!(joints >> j & 1U)) continue;
     const Normal& n = normal_[static_cast<std::size_t>(j)];
     const double det = n.saa * n.sbb - n.sab * n.sab;
     if (n.n < 1 || det <= 1e-9 * (n.saa * n.sbb + 1e-30)) continue;
-    m.offset[static_cast<std::size_t>(j)] = {static_cast<float>((n.ra * n.sbb - n.rb * n.sab) / det),
-                                              static_cast<float>((n.rb * n.saa - n.ra * n.sab) / det)};
+    m.offset[static_cast<std::size_t>(j)] = {
+        static_cast<float>((n.ra * n.sbb - n.rb * n.sab) / det),
+        static_cast<float>((n.rb * n.saa - n.ra * n.sab) / det)};
   }
   if (depth_n_ > 0 && depth_xx_ > 0) {
     m.depth.scale = static_cast<float>(depth_xy_ / depth_xx_);
@@ -157,7 +180,8 @@ double KeypointJointFit::rms_px(const KeypointJointModel& model) const {
   double sse = 0, n = 0;
   for (int j = 0; j < kJointCount; ++j) {
     const Normal& q = normal_[static_cast<std::size_t>(j)];
-    const double a = model.offset[static_cast<std::size_t>(j)].a, b = model.offset[static_cast<std::size_t>(j)].b;
+    const double a = model.offset[static_cast<std::size_t>(j)].a,
+                 b = model.offset[static_cast<std::size_t>(j)].b;
     sse += q.rr - 2 * (a * q.ra + b * q.rb) + a * a * q.saa + 2 * a * b * q.sab + b * b * q.sbb;
     n += q.n;
   }

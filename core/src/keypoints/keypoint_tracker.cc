@@ -18,11 +18,12 @@ bool usable(const Region& r) {
 
 }  // namespace
 
-Result<std::unique_ptr<KeypointTracker>> KeypointTracker::create(const KeypointTrackerConfig& config,
-                                                                 Graph detector, Graph landmarks) {
+Result<std::unique_ptr<KeypointTracker>> KeypointTracker::create(
+    const KeypointTrackerConfig& config, Graph detector, Graph landmarks) {
   if (config.width <= 0 || config.height <= 0) return Error{"keypoints: frame size not positive"};
   if (config.interval < 1) return Error{"keypoints: interval must be at least 1"};
-  if (config.lost_detector_interval < 1) return Error{"keypoints: lost_detector_interval must be at least 1"};
+  if (config.lost_detector_interval < 1)
+    return Error{"keypoints: lost_detector_interval must be at least 1"};
   if (config.threads < 1) return Error{"keypoints: threads must be at least 1"};
   DetectorOptions d = config.detector;
   d.threads = config.threads;
@@ -34,10 +35,12 @@ Result<std::unique_ptr<KeypointTracker>> KeypointTracker::create(const KeypointT
   l.world_depth = config.world_depth;
   auto lm = PoseLandmarker::create(std::move(landmarks), l);
   if (!lm) return Error{"landmark network: " + lm.error()};
-  return std::unique_ptr<KeypointTracker>(new KeypointTracker(config, std::move(*det), std::move(*lm)));
+  return std::unique_ptr<KeypointTracker>(
+      new KeypointTracker(config, std::move(*det), std::move(*lm)));
 }
 
-KeypointTracker::KeypointTracker(const KeypointTrackerConfig& config, std::unique_ptr<PoseDetector> detector,
+KeypointTracker::KeypointTracker(const KeypointTrackerConfig& config,
+                                 std::unique_ptr<PoseDetector> detector,
                                  std::unique_ptr<PoseLandmarker> landmarker)
     : config_(config), detector_(std::move(detector)), landmarker_(std::move(landmarker)) {}
 
@@ -57,7 +60,8 @@ Status KeypointTracker::find_dancer(const tracking::ImageView& view, bool& found
   int order[2] = {-1, -1};
   for (int i = 0; i < detections_.count; ++i) {
     const auto rank = [&](int k) {
-      return seen_once_ ? (detections_.items[static_cast<std::size_t>(k)].points[0] - last_seen_).squaredNorm()
+      return seen_once_ ? (detections_.items[static_cast<std::size_t>(k)].points[0] - last_seen_)
+                              .squaredNorm()
                         : static_cast<float>(k);
     };
     if (order[0] < 0 || rank(i) < rank(order[0])) {
@@ -134,7 +138,8 @@ void KeypointTracker::emit(tracking::TrackedFrame& out) {
   for (std::size_t j = 0; j < kJointCount; ++j) {
     const float v = std::clamp(bases.visibility[j], 0.0f, 1.0f);
     out.joints.confidence[j] = v;
-    out.joints.flags[j] = v >= config_.seen_visibility ? tracking::JointFlag::seen : tracking::JointFlag::predicted;
+    out.joints.flags[j] =
+        v >= config_.seen_visibility ? tracking::JointFlag::seen : tracking::JointFlag::predicted;
   }
   last_joints_ = out.joints.joints;
   if (config_.depth_cues) depth_cues(bases, config_.joints, config_.body, out.evidence);

@@ -70,7 +70,8 @@ Result<std::unique_ptr<Network>> Network::create(Graph graph, const NetworkOptio
 
 Status Network::build(const NetworkOptions& options) {
   const Graph& g = graph_;
-  if (g.inputs.size() != 1) return Error{"the model has " + std::to_string(g.inputs.size()) + " inputs, not 1"};
+  if (g.inputs.size() != 1)
+    return Error{"the model has " + std::to_string(g.inputs.size()) + " inputs, not 1"};
   const int input = g.inputs[0];
 
   // The wanted outputs, by tensor.
@@ -85,7 +86,8 @@ Status Network::build(const NetworkOptions& options) {
     }
   }
   std::vector<int> producer(g.tensors.size(), -1);
-  for (std::size_t k = 0; k < g.ops.size(); ++k) producer[static_cast<std::size_t>(g.ops[k].outputs[0])] = static_cast<int>(k);
+  for (std::size_t k = 0; k < g.ops.size(); ++k)
+    producer[static_cast<std::size_t>(g.ops[k].outputs[0])] = static_cast<int>(k);
 
   // What XNNPACK must produce: wanted tensors, or the parts of a wanted concatenation.
   std::vector<int> xnn_outputs;
@@ -94,7 +96,8 @@ Status Network::build(const NetworkOptions& options) {
       if (externals_[i].tensor == t) return static_cast<int>(i);
     if (producer[static_cast<std::size_t>(t)] < 0)
       return -1;  // a constant or the input: nothing to compute
-    externals_.push_back({t, std::vector<float>(g.tensors[static_cast<std::size_t>(t)].elements())});
+    externals_.push_back(
+        {t, std::vector<float>(g.tensors[static_cast<std::size_t>(t)].elements())});
     xnn_outputs.push_back(t);
     return static_cast<int>(externals_.size() - 1);
   };
@@ -102,18 +105,24 @@ Status Network::build(const NetworkOptions& options) {
     Output out;
     out.shape = g.tensors[static_cast<std::size_t>(t)].shape;
     const int k = producer[static_cast<std::size_t>(t)];
-    if (k < 0) return Error{"tensor '" + g.tensors[static_cast<std::size_t>(t)].name + "' is not computed by the model"};
+    if (k < 0)
+      return Error{"tensor '" + g.tensors[static_cast<std::size_t>(t)].name +
+                   "' is not computed by the model"};
     const GraphOp& op = g.ops[static_cast<std::size_t>(k)];
     if (op.kind == OpKind::concatenation) {
       const int rank = static_cast<int>(out.shape.size());
       const int axis = op.options.axis < 0 ? op.options.axis + rank : op.options.axis;
       if (axis < 0 || axis >= rank) return Error{"a concatenation's axis is outside its tensor"};
-      for (int d = 0; d < axis; ++d) out.outer *= static_cast<std::size_t>(out.shape[static_cast<std::size_t>(d)]);
+      for (int d = 0; d < axis; ++d)
+        out.outer *= static_cast<std::size_t>(out.shape[static_cast<std::size_t>(d)]);
       std::size_t total = 0;
       for (int part : op.inputs) {
         if (part < 0) return Error{"a concatenation has an absent input"};
         const int e = add_external(part);
-        if (e < 0) return Error{"a concatenation of a tensor the network does not compute (a constant or the input) is not supported"};
+        if (e < 0)
+          return Error{
+              "a concatenation of a tensor the network does not compute (a constant or the input) "
+              "is not supported"};
         out.parts.push_back(e);
         total += g.tensors[static_cast<std::size_t>(part)].elements();
       }
@@ -166,10 +175,15 @@ Status Network::build(const NetworkOptions& options) {
                                 external, flags, &value[t]) != xnn_status_success)
       return Error{"XNNPACK refused tensor '" + gt.name + "'"};
   }
-  if (!needed_tensor[static_cast<std::size_t>(input)]) return Error{"the outputs do not depend on the input"};
+  if (!needed_tensor[static_cast<std::size_t>(input)])
+    return Error{"the outputs do not depend on the input"};
 
-  const auto id = [&](int t) { return t < 0 ? XNN_INVALID_VALUE_ID : value[static_cast<std::size_t>(t)]; };
-  const auto shape = [&](int t) -> const std::vector<int>& { return g.tensors[static_cast<std::size_t>(t)].shape; };
+  const auto id = [&](int t) {
+    return t < 0 ? XNN_INVALID_VALUE_ID : value[static_cast<std::size_t>(t)];
+  };
+  const auto shape = [&](int t) -> const std::vector<int>& {
+    return g.tensors[static_cast<std::size_t>(t)].shape;
+  };
   for (std::size_t k = 0; k < g.ops.size(); ++k) {
     if (!needed_op[k]) continue;
     const GraphOp& op = g.ops[k];
@@ -185,25 +199,28 @@ Status Network::build(const NetworkOptions& options) {
         const int x = op.inputs[0], w = op.inputs[1], b = op.inputs.size() > 2 ? op.inputs[2] : -1;
         const auto& ws = shape(w);
         const int groups = shape(x)[3] / ws[3];
-        st = xnn_define_convolution_2d(impl_->subgraph, 0, 0, 0, 0, static_cast<std::uint32_t>(ws[1]),
-                                       static_cast<std::uint32_t>(ws[2]), static_cast<std::uint32_t>(p.stride_h),
-                                       static_cast<std::uint32_t>(p.stride_w), static_cast<std::uint32_t>(p.dilation_h),
-                                       static_cast<std::uint32_t>(p.dilation_w), static_cast<std::uint32_t>(groups),
-                                       static_cast<std::size_t>(ws[3]), static_cast<std::size_t>(ws[0] / groups),
-                                       r.min, r.max, id(x), id(w), id(b), out, same);
+        st = xnn_define_convolution_2d(
+            impl_->subgraph, 0, 0, 0, 0, static_cast<std::uint32_t>(ws[1]),
+            static_cast<std::uint32_t>(ws[2]), static_cast<std::uint32_t>(p.stride_h),
+            static_cast<std::uint32_t>(p.stride_w), static_cast<std::uint32_t>(p.dilation_h),
+            static_cast<std::uint32_t>(p.dilation_w), static_cast<std::uint32_t>(groups),
+            static_cast<std::size_t>(ws[3]), static_cast<std::size_t>(ws[0] / groups), r.min, r.max,
+            id(x), id(w), id(b), out, same);
         const auto& os = shape(op.outputs[0]);
-        multiply_adds_ += static_cast<long long>(os[0]) * os[1] * os[2] * os[3] * ws[1] * ws[2] * ws[3];
+        multiply_adds_ +=
+            static_cast<long long>(os[0]) * os[1] * os[2] * os[3] * ws[1] * ws[2] * ws[3];
         break;
       }
       case OpKind::depthwise_conv_2d: {
         const int x = op.inputs[0], w = op.inputs[1], b = op.inputs.size() > 2 ? op.inputs[2] : -1;
         const auto& ws = shape(w);
         st = xnn_define_depthwise_convolution_2d(
-            impl_->subgraph, 0, 0, 0, 0, static_cast<std::uint32_t>(ws[1]), static_cast<std::uint32_t>(ws[2]),
-            static_cast<std::uint32_t>(p.stride_h), static_cast<std::uint32_t>(p.stride_w),
-            static_cast<std::uint32_t>(p.dilation_h), static_cast<std::uint32_t>(p.dilation_w),
-            static_cast<std::uint32_t>(p.depth_multiplier), static_cast<std::size_t>(shape(x)[3]), r.min, r.max,
-            id(x), id(w), id(b), out, same);
+            impl_->subgraph, 0, 0, 0, 0, static_cast<std::uint32_t>(ws[1]),
+            static_cast<std::uint32_t>(ws[2]), static_cast<std::uint32_t>(p.stride_h),
+            static_cast<std::uint32_t>(p.stride_w), static_cast<std::uint32_t>(p.dilation_h),
+            static_cast<std::uint32_t>(p.dilation_w),
+            static_cast<std::uint32_t>(p.depth_multiplier), static_cast<std::size_t>(shape(x)[3]),
+            r.min, r.max, id(x), id(w), id(b), out, same);
         const auto& os = shape(op.outputs[0]);
         multiply_adds_ += static_cast<long long>(os[0]) * os[1] * os[2] * os[3] * ws[1] * ws[2];
         break;
@@ -211,23 +228,25 @@ Status Network::build(const NetworkOptions& options) {
       case OpKind::max_pool_2d:
       case OpKind::average_pool_2d:
         if (op.kind == OpKind::max_pool_2d)
-          st = xnn_define_max_pooling_2d(impl_->subgraph, 0, 0, 0, 0, static_cast<std::uint32_t>(p.filter_h),
-                                         static_cast<std::uint32_t>(p.filter_w), static_cast<std::uint32_t>(p.stride_h),
-                                         static_cast<std::uint32_t>(p.stride_w), 1, 1, r.min, r.max,
-                                         id(op.inputs[0]), out, same);
+          st = xnn_define_max_pooling_2d(
+              impl_->subgraph, 0, 0, 0, 0, static_cast<std::uint32_t>(p.filter_h),
+              static_cast<std::uint32_t>(p.filter_w), static_cast<std::uint32_t>(p.stride_h),
+              static_cast<std::uint32_t>(p.stride_w), 1, 1, r.min, r.max, id(op.inputs[0]), out,
+              same);
         else
-          st = xnn_define_average_pooling_2d(impl_->subgraph, 0, 0, 0, 0, static_cast<std::uint32_t>(p.filter_h),
-                                             static_cast<std::uint32_t>(p.filter_w),
-                                             static_cast<std::uint32_t>(p.stride_h),
-                                             static_cast<std::uint32_t>(p.stride_w), r.min, r.max,
-                                             id(op.inputs[0]), out, same);
+          st = xnn_define_average_pooling_2d(
+              impl_->subgraph, 0, 0, 0, 0, static_cast<std::uint32_t>(p.filter_h),
+              static_cast<std::uint32_t>(p.filter_w), static_cast<std::uint32_t>(p.stride_h),
+              static_cast<std::uint32_t>(p.stride_w), r.min, r.max, id(op.inputs[0]), out, same);
         break;
       case OpKind::add: {
 #if MOCAP_XNNPACK_UNIFIED_OPS
         const xnn_binary_params clamp{r.min, r.max};
-        st = xnn_define_binary(impl_->subgraph, xnn_binary_add, &clamp, id(op.inputs[0]), id(op.inputs[1]), out, 0);
+        st = xnn_define_binary(impl_->subgraph, xnn_binary_add, &clamp, id(op.inputs[0]),
+                               id(op.inputs[1]), out, 0);
 #else
-        st = xnn_define_add2(impl_->subgraph, r.min, r.max, id(op.inputs[0]), id(op.inputs[1]), out, 0);
+        st = xnn_define_add2(impl_->subgraph, r.min, r.max, id(op.inputs[0]), id(op.inputs[1]), out,
+                             0);
 #endif
         break;
       }
@@ -239,12 +258,15 @@ Status Network::build(const NetworkOptions& options) {
           pre[d] = static_cast<std::size_t>(pads.int_values[2 * d]);
           post[d] = static_cast<std::size_t>(pads.int_values[2 * d + 1]);
         }
-        st = xnn_define_static_constant_pad(impl_->subgraph, pre.data(), post.data(), 0.0f, id(op.inputs[0]), out, 0);
+        st = xnn_define_static_constant_pad(impl_->subgraph, pre.data(), post.data(), 0.0f,
+                                            id(op.inputs[0]), out, 0);
         break;
       }
       case OpKind::reshape: {
-        const std::vector<std::size_t> dims = dims_of(g.tensors[static_cast<std::size_t>(op.outputs[0])]);
-        st = xnn_define_static_reshape(impl_->subgraph, dims.size(), dims.data(), id(op.inputs[0]), out, 0);
+        const std::vector<std::size_t> dims =
+            dims_of(g.tensors[static_cast<std::size_t>(op.outputs[0])]);
+        st = xnn_define_static_reshape(impl_->subgraph, dims.size(), dims.data(), id(op.inputs[0]),
+                                       out, 0);
         break;
       }
       case OpKind::resize_bilinear: {
@@ -253,12 +275,14 @@ Status Network::build(const NetworkOptions& options) {
                                     : p.half_pixel_centers ? 0
                                                            : XNN_FLAG_TENSORFLOW_LEGACY_MODE;
         st = xnn_define_static_resize_bilinear_2d(impl_->subgraph, static_cast<std::size_t>(os[1]),
-                                                  static_cast<std::size_t>(os[2]), id(op.inputs[0]), out, flags);
+                                                  static_cast<std::size_t>(os[2]), id(op.inputs[0]),
+                                                  out, flags);
         break;
       }
       case OpKind::logistic:
 #if MOCAP_XNNPACK_UNIFIED_OPS
-        st = xnn_define_unary(impl_->subgraph, xnn_unary_sigmoid, nullptr, id(op.inputs[0]), out, 0);
+        st =
+            xnn_define_unary(impl_->subgraph, xnn_unary_sigmoid, nullptr, id(op.inputs[0]), out, 0);
 #else
         st = xnn_define_sigmoid(impl_->subgraph, id(op.inputs[0]), out, 0);
 #endif
@@ -279,7 +303,8 @@ Status Network::build(const NetworkOptions& options) {
     if (!impl_->pool) return Error{"could not start " + std::to_string(threads_) + " threads"};
   }
   const std::uint32_t flags = options.sparse_inference ? XNN_FLAG_HINT_SPARSE_INFERENCE : 0;
-  if (const xnn_status st = xnn_create_runtime_v2(impl_->subgraph, impl_->pool, flags, &impl_->runtime);
+  if (const xnn_status st =
+          xnn_create_runtime_v2(impl_->subgraph, impl_->pool, flags, &impl_->runtime);
       st != xnn_status_success)
     return Error{"XNNPACK could not make the runtime (status " + std::to_string(st) + ")"};
 
@@ -289,7 +314,8 @@ Status Network::build(const NetworkOptions& options) {
   ext.push_back({0, input_.data()});
   for (std::size_t o = 0; o < externals_.size(); ++o)
     ext.push_back({static_cast<std::uint32_t>(1 + o), externals_[o].data.data()});
-  if (const xnn_status st = xnn_setup_runtime(impl_->runtime, ext.size(), ext.data()); st != xnn_status_success)
+  if (const xnn_status st = xnn_setup_runtime(impl_->runtime, ext.size(), ext.data());
+      st != xnn_status_success)
     return Error{"XNNPACK could not set up the runtime (status " + std::to_string(st) + ")"};
   return Ok{};
 }
@@ -300,7 +326,9 @@ std::span<const float> Network::output(int i) const {
   return o.data;
 }
 
-const std::vector<int>& Network::output_shape(int i) const { return outputs_[static_cast<std::size_t>(i)].shape; }
+const std::vector<int>& Network::output_shape(int i) const {
+  return outputs_[static_cast<std::size_t>(i)].shape;
+}
 
 void Network::concatenate(Output& out) {
   // Each part is outer x (its share); the result interleaves them block by block.

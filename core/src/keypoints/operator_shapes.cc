@@ -23,13 +23,14 @@ std::string text(const Shape& s) {
 
 class Checker {
  public:
-  Checker(const Graph& g, const GraphOp& op, const std::string& where) : g_(g), op_(op), where_(where) {}
+  Checker(const Graph& g, const GraphOp& op, const std::string& where)
+      : g_(g), op_(op), where_(where) {}
 
   Status run() {
     if (op_.inputs.empty() || op_.inputs[0] < 0) return fail("its first input is absent");
     const OpOptions& p = op_.options;
-    if (p.stride_h < 1 || p.stride_w < 1 || p.dilation_h < 1 || p.dilation_w < 1 || p.filter_h < 1 ||
-        p.filter_w < 1 || p.depth_multiplier < 1)
+    if (p.stride_h < 1 || p.stride_w < 1 || p.dilation_h < 1 || p.dilation_w < 1 ||
+        p.filter_h < 1 || p.filter_w < 1 || p.depth_multiplier < 1)
       return fail("a stride, dilation, window or depth multiplier below 1");
     const Shape x = shape(0);
     switch (op_.kind) {
@@ -46,7 +47,8 @@ class Checker {
       case OpKind::pad: return padded(x);
       case OpKind::reshape: {
         const long long n = elements(x), m = elements(declared());
-        if (n != m) return fail("reshapes " + std::to_string(n) + " elements into " + std::to_string(m));
+        if (n != m)
+          return fail("reshapes " + std::to_string(n) + " elements into " + std::to_string(m));
         return Ok{};
       }
       case OpKind::resize_bilinear: {
@@ -92,7 +94,8 @@ class Checker {
   }
 
   // out[1], out[2] from in's height and width; the rest of out is left as it is.
-  Status spatial(const Shape& in, long long kh, long long kw, long long dh, long long dw, Shape& out) const {
+  Status spatial(const Shape& in, long long kh, long long kw, long long dh, long long dw,
+                 Shape& out) const {
     const OpOptions& p = op_.options;
     const long long eh = (kh - 1) * dh + 1, ew = (kw - 1) * dw + 1;
     if (p.same_padding) {
@@ -114,7 +117,8 @@ class Checker {
     long long channels = 0;
     if (depthwise) {
       channels = x[3] * op_.options.depth_multiplier;
-      if (w[0] != 1 || w[3] != channels) return fail("its filter is not [1, h, w, channels x multiplier]");
+      if (w[0] != 1 || w[3] != channels)
+        return fail("its filter is not [1, h, w, channels x multiplier]");
     } else {
       if (x[3] % w[3] != 0) return fail("input channels do not divide into the filter's");
       if (w[0] % (x[3] / w[3]) != 0) return fail("output channels do not divide into the groups");
@@ -126,7 +130,8 @@ class Checker {
         return fail("its bias is not a constant of one value per output channel");
     }
     Shape out = {x[0], 0, 0, channels};
-    if (auto s = spatial(x, w[1], w[2], op_.options.dilation_h, op_.options.dilation_w, out); !s) return s;
+    if (auto s = spatial(x, w[1], w[2], op_.options.dilation_h, op_.options.dilation_w, out); !s)
+      return s;
     return expect(out);
   }
 
@@ -137,7 +142,8 @@ class Checker {
     for (std::size_t i = 0; i < out.size(); ++i) {
       const long long da = i < a.size() ? a[a.size() - 1 - i] : 1;
       const long long db = i < b.size() ? b[b.size() - 1 - i] : 1;
-      if (da != db && da != 1 && db != 1) return fail("its inputs " + text(a) + " and " + text(b) + " do not broadcast");
+      if (da != db && da != 1 && db != 1)
+        return fail("its inputs " + text(a) + " and " + text(b) + " do not broadcast");
       out[out.size() - 1 - i] = std::max(da, db);
     }
     return expect(out);
@@ -145,7 +151,8 @@ class Checker {
 
   Status padded(const Shape& x) const {
     const GraphTensor* pads = constant_input(1);
-    if (!pads || pads->int_values.size() != 2 * x.size()) return fail("its paddings are not a constant [rank, 2]");
+    if (!pads || pads->int_values.size() != 2 * x.size())
+      return fail("its paddings are not a constant [rank, 2]");
     Shape out = x;
     for (std::size_t d = 0; d < x.size(); ++d) {
       const long long before = pads->int_values[2 * d], after = pads->int_values[2 * d + 1];

@@ -35,7 +35,6 @@ std::vector<Eigen::Vector2f> make_anchors() {
   return a;
 }
 
-
 float iou(const PersonDetection& a, const PersonDetection& b) {
   const Eigen::Vector2f lo = a.box_min.cwiseMax(b.box_min), hi = a.box_max.cwiseMin(b.box_max);
   const Eigen::Vector2f d = (hi - lo).cwiseMax(0.0f);
@@ -47,9 +46,12 @@ float iou(const PersonDetection& a, const PersonDetection& b) {
 
 }  // namespace
 
-Region PersonDetection::region() const { return region_from_alignment(points[0], points[1], kDetectorMargin); }
+Region PersonDetection::region() const {
+  return region_from_alignment(points[0], points[1], kDetectorMargin);
+}
 
-Result<std::unique_ptr<PoseDetector>> PoseDetector::create(Graph graph, const DetectorOptions& options) {
+Result<std::unique_ptr<PoseDetector>> PoseDetector::create(Graph graph,
+                                                           const DetectorOptions& options) {
   if (graph.inputs.size() != 1 || graph.tensors[static_cast<std::size_t>(graph.inputs[0])].shape !=
                                       std::vector<int>{1, kDetectorInput, kDetectorInput, 3})
     return Error{"not the pose detector: its input is not 1 x 224 x 224 x 3"};
@@ -87,11 +89,12 @@ PersonDetection PoseDetector::decode(int anchor, float score, const Region& lett
   PersonDetection d;
   d.score = score;
   const Eigen::Vector2f centre = point(raw[0], raw[1]);
-  const Eigen::Vector2f half = 0.5f * Eigen::Vector2f(raw[2], raw[3]).cwiseAbs() / static_cast<float>(kDetectorInput) *
-                               letterbox.size;
+  const Eigen::Vector2f half = 0.5f * Eigen::Vector2f(raw[2], raw[3]).cwiseAbs() /
+                               static_cast<float>(kDetectorInput) * letterbox.size;
   d.box_min = centre - half;
   d.box_max = centre + half;
-  for (int k = 0; k < 4; ++k) d.points[static_cast<std::size_t>(k)] = point(raw[4 + 2 * k], raw[5 + 2 * k]);
+  for (int k = 0; k < 4; ++k)
+    d.points[static_cast<std::size_t>(k)] = point(raw[4 + 2 * k], raw[5 + 2 * k]);
   return d;
 }
 
@@ -109,8 +112,9 @@ Status PoseDetector::detect(const tracking::ImageView& image, Detections& out) {
   std::sort(candidates_.begin(), candidates_.begin() + n,
             [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
   for (int i = 0; i < n; ++i) {
-    decoded_[static_cast<std::size_t>(i)] = decode(candidates_[static_cast<std::size_t>(i)].anchor,
-                                                   candidates_[static_cast<std::size_t>(i)].score, letterbox);
+    decoded_[static_cast<std::size_t>(i)] =
+        decode(candidates_[static_cast<std::size_t>(i)].anchor,
+               candidates_[static_cast<std::size_t>(i)].score, letterbox);
     taken_[static_cast<std::size_t>(i)] = false;
   }
   // Weighted suppression: each best remaining box absorbs those that overlap it, its place and

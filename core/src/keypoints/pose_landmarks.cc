@@ -15,17 +15,17 @@ constexpr int kPoints = 39;  // the network's points: 33 body, 2 alignment, 4 un
 constexpr int kHeatmap = 64;
 constexpr float kLandmarkMargin = 1.25f;
 
-
 }  // namespace
 
 Region PoseLandmarks::next_region() const {
-  return region_from_alignment(points[landmark::align_centre].image, points[landmark::align_scale].image,
-                               kLandmarkMargin);
+  return region_from_alignment(points[landmark::align_centre].image,
+                               points[landmark::align_scale].image, kLandmarkMargin);
 }
 
-Result<std::unique_ptr<PoseLandmarker>> PoseLandmarker::create(Graph graph, const LandmarkerOptions& options) {
-  if (graph.inputs.size() != 1 ||
-      graph.tensors[static_cast<std::size_t>(graph.inputs[0])].shape != std::vector<int>{1, kLandmarkInput, kLandmarkInput, 3})
+Result<std::unique_ptr<PoseLandmarker>> PoseLandmarker::create(Graph graph,
+                                                               const LandmarkerOptions& options) {
+  if (graph.inputs.size() != 1 || graph.tensors[static_cast<std::size_t>(graph.inputs[0])].shape !=
+                                      std::vector<int>{1, kLandmarkInput, kLandmarkInput, 3})
     return Error{"not a pose landmark network: its input is not 1 x 256 x 256 x 3"};
   std::string points, presence, heatmap, world;
   for (int o : graph.outputs) {
@@ -58,14 +58,16 @@ Result<std::unique_ptr<PoseLandmarker>> PoseLandmarker::create(Graph graph, cons
 PoseLandmarker::PoseLandmarker(std::unique_ptr<Network> network, const LandmarkerOptions& options)
     : network_(std::move(network)), options_(options) {}
 
-void PoseLandmarker::refine(std::array<Eigen::Vector2f, kLandmarksWithAlignment>& tensor_points) const {
+void PoseLandmarker::refine(
+    std::array<Eigen::Vector2f, kLandmarksWithAlignment>& tensor_points) const {
   // Each point moves to the confidence-weighted mean of the heatmap's 7 x 7 cells around it,
   // when the best of them is confident (at least 0.5).
   constexpr int kHalf = 3;
   const float* hm = network_->output(heatmap_output_).data();
   for (int i = 0; i < kLandmarksWithAlignment; ++i) {
     Eigen::Vector2f& p = tensor_points[static_cast<std::size_t>(i)];
-    const int cx = static_cast<int>(p.x() / kLandmarkInput * kHeatmap), cy = static_cast<int>(p.y() / kLandmarkInput * kHeatmap);
+    const int cx = static_cast<int>(p.x() / kLandmarkInput * kHeatmap),
+              cy = static_cast<int>(p.y() / kLandmarkInput * kHeatmap);
     float sum = 0, best = 0, wx = 0, wy = 0;
     for (int y = std::max(0, cy - kHalf); y < std::min(kHeatmap, cy + kHalf + 1); ++y)
       for (int x = std::max(0, cx - kHalf); x < std::min(kHeatmap, cx + kHalf + 1); ++x) {
@@ -75,16 +77,19 @@ void PoseLandmarker::refine(std::array<Eigen::Vector2f, kLandmarksWithAlignment>
         wx += static_cast<float>(x) * c;
         wy += static_cast<float>(y) * c;
       }
-    if (best >= 0.5f && sum > 0) p = Eigen::Vector2f(wx, wy) / sum * (static_cast<float>(kLandmarkInput) / kHeatmap);
+    if (best >= 0.5f && sum > 0)
+      p = Eigen::Vector2f(wx, wy) / sum * (static_cast<float>(kLandmarkInput) / kHeatmap);
   }
 }
 
-Status PoseLandmarker::run(const tracking::ImageView& image, const Region& region, PoseLandmarks& out) {
+Status PoseLandmarker::run(const tracking::ImageView& image, const Region& region,
+                           PoseLandmarks& out) {
   region_to_tensor(image, region, kLandmarkInput, {0.0f, 1.0f}, network_->input());
   if (auto s = network_->run(); !s) return s;
   const float* raw = network_->output(0).data();
   std::array<Eigen::Vector2f, kLandmarksWithAlignment> xy;
-  for (int i = 0; i < kLandmarksWithAlignment; ++i) xy[static_cast<std::size_t>(i)] = {raw[5 * i], raw[5 * i + 1]};
+  for (int i = 0; i < kLandmarksWithAlignment; ++i)
+    xy[static_cast<std::size_t>(i)] = {raw[5 * i], raw[5 * i + 1]};
   if (options_.heatmap_refinement) refine(xy);
   out.region = region;
   out.presence = network_->output(1)[0];

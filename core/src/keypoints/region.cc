@@ -1,9 +1,10 @@
 // Regions of interest and their mapping to and from the tensors (see region.h).
 #include "mocap/core/keypoints/region.h"
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+
+#include <Eigen/Geometry>
 
 namespace mocap::keypoints {
 
@@ -26,7 +27,8 @@ Region letterbox_region(int width, int height) {
 }
 
 Eigen::Vector2f tensor_to_image(const Region& r, const Eigen::Vector2f& tensor_px, int n) {
-  const Eigen::Vector2f local = (tensor_px / static_cast<float>(n) - Eigen::Vector2f(0.5f, 0.5f)) * r.size;
+  const Eigen::Vector2f local =
+      (tensor_px / static_cast<float>(n) - Eigen::Vector2f(0.5f, 0.5f)) * r.size;
   return r.centre + Eigen::Rotation2Df(r.rotation) * local;
 }
 

@@ -1,9 +1,10 @@
 // A frame's region sampled into a network's input tensor (see tensor_input.h).
 #include "mocap/core/keypoints/tensor_input.h"
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+
+#include <Eigen/Geometry>
 
 namespace mocap::keypoints {
 namespace {
@@ -22,15 +23,17 @@ inline Taps taps(float cx, float cy) {
   const float x = cx - 0.5f, y = cy - 0.5f;
   const float fx = std::floor(x), fy = std::floor(y);  // x, y >= 0 inside the frame: floor is cheap
   const float ax = x - fx, ay = y - fy;
-  return {static_cast<int>(fx), static_cast<int>(fy),
+  return {static_cast<int>(fx),
+          static_cast<int>(fy),
           {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay}};
 }
 
 // Near the frame's edge: each tap read on its own, those outside the frame black (weight 0).
-inline float edge_tap(const std::uint8_t* plane, int stride, int channels, int width, int height, int x, int y,
-                      int c) {
+inline float edge_tap(const std::uint8_t* plane, int stride, int channels, int width, int height,
+                      int x, int y, int c) {
   if (x < 0 || y < 0 || x >= width || y >= height) return 0.0f;
-  return plane[static_cast<std::ptrdiff_t>(y) * stride + static_cast<std::ptrdiff_t>(x) * channels + c];
+  return plane[static_cast<std::ptrdiff_t>(y) * stride + static_cast<std::ptrdiff_t>(x) * channels +
+               c];
 }
 
 inline float edge_sample(const std::uint8_t* plane, int stride, int channels, int width, int height,
@@ -51,7 +54,8 @@ template <int R, int B, bool Inside>
 inline void sample_packed(const ImageView& v, const Taps& t, float rgb[3]) {
   if constexpr (!Inside) {
     for (int c = 0; c < 3; ++c)
-      rgb[c == 0 ? R : (c == 2 ? B : 1)] = edge_sample(v.planes[0], v.strides[0], 3, v.width, v.height, t, c, nullptr);
+      rgb[c == 0 ? R : (c == 2 ? B : 1)] =
+          edge_sample(v.planes[0], v.strides[0], 3, v.width, v.height, t, c, nullptr);
     return;
   }
   const std::uint8_t* p = v.planes[0] + static_cast<std::ptrdiff_t>(t.y0) * v.strides[0] + 3 * t.x0;
@@ -96,11 +100,12 @@ inline void sample(const ImageView& image, float x, float y, float rgb[3]) {
 }
 
 template <PixelFormat F>
-void fill(const ImageView& image, const Eigen::Vector2f& origin, const Eigen::Vector2f& dx, const Eigen::Vector2f& dy,
-          int n, ValueRange range, float* out) {
+void fill(const ImageView& image, const Eigen::Vector2f& origin, const Eigen::Vector2f& dx,
+          const Eigen::Vector2f& dy, int n, ValueRange range, float* out) {
   const float scale = (range.hi - range.lo) / 255.0f;
   // A sample's four taps are all in the frame when its centre is at least half a pixel inside.
-  const float x_max = static_cast<float>(image.width) - 0.5f, y_max = static_cast<float>(image.height) - 0.5f;
+  const float x_max = static_cast<float>(image.width) - 0.5f,
+              y_max = static_cast<float>(image.height) - 0.5f;
   for (int j = 0; j < n; ++j) {
     Eigen::Vector2f p = origin + (static_cast<float>(j) + 0.5f) * dy + 0.5f * dx;
     for (int i = 0; i < n; ++i, p += dx, out += 3) {
@@ -118,7 +123,8 @@ void fill(const ImageView& image, const Eigen::Vector2f& origin, const Eigen::Ve
 
 }  // namespace
 
-void region_to_tensor(const ImageView& image, const Region& region, int n, ValueRange range, float* out) {
+void region_to_tensor(const ImageView& image, const Region& region, int n, ValueRange range,
+                      float* out) {
   // Tensor pixel (i, j)'s centre maps to image point origin + (i + 1/2) dx + (j + 1/2) dy.
   const Eigen::Rotation2Df rot(region.rotation);
   const float step = region.size / static_cast<float>(n);

@@ -3,13 +3,13 @@
 // tensorflow/lite/schema/schema.fbs), then folded into a Graph of dense fp32 constants.
 #include "mocap/core/keypoints/tflite_graph.h"
 
-#include <flatbuffers/flatbuffers.h>
-
-#include <Eigen/Core>
 #include <algorithm>
 #include <cstring>
 #include <limits>
 #include <utility>
+
+#include <Eigen/Core>
+#include <flatbuffers/flatbuffers.h>
 
 namespace mocap::keypoints {
 namespace {
@@ -65,18 +65,23 @@ struct OptionsTable : Table {
     const auto sizes = field_sizes(type);
     for (std::size_t i = 0; i < sizes.size(); ++i) {
       const auto f = slot(static_cast<int>(i));
-      if (!(sizes[i] == 1 ? VerifyField<std::uint8_t>(v, f, 1) : VerifyField<std::int32_t>(v, f, 4)))
+      if (!(sizes[i] == 1 ? VerifyField<std::uint8_t>(v, f, 1)
+                          : VerifyField<std::int32_t>(v, f, 4)))
         return false;
     }
     return v.EndTable();
   }
   template <typename T>
-  T get(int i, T fallback) const { return GetField<T>(slot(i), fallback); }
+  T get(int i, T fallback) const {
+    return GetField<T>(slot(i), fallback);
+  }
 };
 
 struct IndexVectorTable : Table {  // Int32Vector (type 1), Uint16Vector (2), Uint8Vector (3)
   template <typename T>
-  const Vector<T>* values() const { return GetPointer<const Vector<T>*>(slot(0)); }
+  const Vector<T>* values() const {
+    return GetPointer<const Vector<T>*>(slot(0));
+  }
   bool Verify(Verifier& v, std::uint8_t type) const {
     if (!VerifyTableStart(v) || !VerifyOffset(v, slot(0))) return false;
     const bool ok = type == 1   ? v.VerifyVector(values<std::int32_t>())
@@ -142,7 +147,9 @@ struct SparsityTable : Table {
 };
 
 struct TensorTable : Table {
-  const Vector<std::int32_t>* shape() const { return GetPointer<const Vector<std::int32_t>*>(slot(0)); }
+  const Vector<std::int32_t>* shape() const {
+    return GetPointer<const Vector<std::int32_t>*>(slot(0));
+  }
   std::int8_t type() const { return GetField<std::int8_t>(slot(1), 0); }
   std::uint32_t buffer() const { return GetField<std::uint32_t>(slot(2), 0); }
   const String* name() const { return GetPointer<const String*>(slot(3)); }
@@ -157,8 +164,12 @@ struct TensorTable : Table {
 
 struct OperatorTable : Table {
   std::uint32_t opcode_index() const { return GetField<std::uint32_t>(slot(0), 0); }
-  const Vector<std::int32_t>* inputs() const { return GetPointer<const Vector<std::int32_t>*>(slot(1)); }
-  const Vector<std::int32_t>* outputs() const { return GetPointer<const Vector<std::int32_t>*>(slot(2)); }
+  const Vector<std::int32_t>* inputs() const {
+    return GetPointer<const Vector<std::int32_t>*>(slot(1));
+  }
+  const Vector<std::int32_t>* outputs() const {
+    return GetPointer<const Vector<std::int32_t>*>(slot(2));
+  }
   std::uint8_t options_type() const { return GetField<std::uint8_t>(slot(3), 0); }
   const OptionsTable* options() const { return GetPointer<const OptionsTable*>(slot(4)); }
   bool Verify(Verifier& v) const {
@@ -185,8 +196,12 @@ struct SubGraphTable : Table {
   const Vector<Offset<TensorTable>>* tensors() const {
     return GetPointer<const Vector<Offset<TensorTable>>*>(slot(0));
   }
-  const Vector<std::int32_t>* inputs() const { return GetPointer<const Vector<std::int32_t>*>(slot(1)); }
-  const Vector<std::int32_t>* outputs() const { return GetPointer<const Vector<std::int32_t>*>(slot(2)); }
+  const Vector<std::int32_t>* inputs() const {
+    return GetPointer<const Vector<std::int32_t>*>(slot(1));
+  }
+  const Vector<std::int32_t>* outputs() const {
+    return GetPointer<const Vector<std::int32_t>*>(slot(2));
+  }
   const Vector<Offset<OperatorTable>>* operators() const {
     return GetPointer<const Vector<Offset<OperatorTable>>*>(slot(3));
   }
@@ -206,7 +221,9 @@ struct SubGraphTable : Table {
 };
 
 struct BufferTable : Table {
-  const Vector<std::uint8_t>* data() const { return GetPointer<const Vector<std::uint8_t>*>(slot(0)); }
+  const Vector<std::uint8_t>* data() const {
+    return GetPointer<const Vector<std::uint8_t>*>(slot(0));
+  }
   // Large models keep the data after the FlatBuffer: offset from the file's start, and size.
   std::uint64_t offset() const { return GetField<std::uint64_t>(slot(1), 0); }
   std::uint64_t size() const { return GetField<std::uint64_t>(slot(2), 0); }
@@ -280,8 +297,8 @@ float element_as_float(std::span<const std::uint8_t> bytes, std::size_t i, std::
 // order is dense or compressed (CSR segments and indices); the stored values are in that order.
 class Densifier {
  public:
-  Densifier(const SparsityTable& s, const std::vector<int>& shape, std::span<const std::uint8_t> data,
-            std::int8_t type, std::vector<float>& out)
+  Densifier(const SparsityTable& s, const std::vector<int>& shape,
+            std::span<const std::uint8_t> data, std::int8_t type, std::vector<float>& out)
       : s_(s), shape_(shape), data_(data), type_(type), out_(out) {}
 
   Status run() {
@@ -309,7 +326,8 @@ class Densifier {
       if (m->format() != 0 && m->format() != 1) return Error{"unknown sparsity dimension format"};
     }
     strides_.assign(rank, 1);
-    for (std::size_t d = rank; d-- > 1;) strides_[d - 1] = strides_[d] * static_cast<std::size_t>(shape_[d]);
+    for (std::size_t d = rank; d-- > 1;)
+      strides_[d - 1] = strides_[d] * static_cast<std::size_t>(shape_[d]);
     const std::size_t width = type_ == tensor_type::float16 ? 2 : 4;
     stored_ = data_.size() / width;
     return walk(0, 0, 0);
@@ -416,7 +434,8 @@ Result<Activation> activation(std::int8_t code, const std::string& where) {
 Status read_options(GraphOp& op, const OperatorTable& t, const std::string& where) {
   const OptionsTable* o = t.options();
   const auto need = [&](std::uint8_t type) -> Status {
-    if (t.options_type() != type || !o) return Error{where + "its options are missing or of another kind"};
+    if (t.options_type() != type || !o)
+      return Error{where + "its options are missing or of another kind"};
     return Ok{};
   };
   OpOptions& p = op.options;
@@ -515,8 +534,8 @@ const char* builtin_name(int code) {
   }
 }
 
-Status check_index_list(const Vector<std::int32_t>* v, std::size_t tensors, const std::string& where,
-                        bool allow_absent) {
+Status check_index_list(const Vector<std::int32_t>* v, std::size_t tensors,
+                        const std::string& where, bool allow_absent) {
   if (!v) return Ok{};
   for (std::int32_t i : *v)
     if ((i < 0 && !(allow_absent && i == -1)) || (i >= 0 && static_cast<std::size_t>(i) >= tensors))
@@ -583,9 +602,11 @@ Result<Graph> read_tflite(std::span<const std::uint8_t> bytes) {
     if (!t) return Error{t.error()};
     g.tensors.push_back(std::move(*t));
   }
-  if (auto s = check_index_list(sg->inputs(), g.tensors.size(), "the subgraph's inputs ", false); !s)
+  if (auto s = check_index_list(sg->inputs(), g.tensors.size(), "the subgraph's inputs ", false);
+      !s)
     return Error{s.error()};
-  if (auto s = check_index_list(sg->outputs(), g.tensors.size(), "the subgraph's outputs ", false); !s)
+  if (auto s = check_index_list(sg->outputs(), g.tensors.size(), "the subgraph's outputs ", false);
+      !s)
     return Error{s.error()};
   g.inputs = to_ints(sg->inputs());
   g.outputs = to_ints(sg->outputs());
@@ -597,15 +618,19 @@ Result<Graph> read_tflite(std::span<const std::uint8_t> bytes) {
   for (flatbuffers::uoffset_t k = 0; k < operators->size(); ++k) {
     const OperatorTable* t = operators->Get(k);
     const std::string where = "operator " + std::to_string(k) + ": ";
-    if (t->opcode_index() >= codes->size()) return Error{where + "its operator code does not exist"};
+    if (t->opcode_index() >= codes->size())
+      return Error{where + "its operator code does not exist"};
     const int code = codes->Get(t->opcode_index())->code();
-    if (auto s = check_index_list(t->inputs(), g.tensors.size(), where, true); !s) return Error{s.error()};
-    if (auto s = check_index_list(t->outputs(), g.tensors.size(), where, false); !s) return Error{s.error()};
+    if (auto s = check_index_list(t->inputs(), g.tensors.size(), where, true); !s)
+      return Error{s.error()};
+    if (auto s = check_index_list(t->outputs(), g.tensors.size(), where, false); !s)
+      return Error{s.error()};
     std::vector<int> in = to_ints(t->inputs()), out = to_ints(t->outputs());
     if (out.size() != 1 || in.empty()) return Error{where + "expected one output and some inputs"};
     GraphTensor& result = g.tensors[static_cast<std::size_t>(out[0])];
     if (written[static_cast<std::size_t>(out[0])])
-      return Error{where + "writes tensor " + std::to_string(out[0]) + ", which the input or an earlier operator wrote"};
+      return Error{where + "writes tensor " + std::to_string(out[0]) +
+                   ", which the input or an earlier operator wrote"};
     // Constant conversions are folded here: the output becomes the dense fp32 constant.
     if (code == builtin::dequantize || code == builtin::densify) {
       if (in[0] < 0 || g.tensors[static_cast<std::size_t>(in[0])].values.empty())
@@ -640,7 +665,8 @@ Result<Graph> read_tflite(std::span<const std::uint8_t> bytes) {
     }
     if (const auto [least, most] = input_count(op.kind); in.size() < least || in.size() > most)
       return Error{where + op_name(op.kind) + " takes " + std::to_string(least) +
-                   (most > least ? (most > 64 ? " or more" : " or " + std::to_string(most)) : std::string()) +
+                   (most > least ? (most > 64 ? " or more" : " or " + std::to_string(most))
+                                 : std::string()) +
                    (most == 1 ? " input" : " inputs") + ", not " + std::to_string(in.size())};
     if (result.constant()) return Error{where + "writes into a constant tensor"};
     // A new shape, a size, paddings: the engine is given numbers from the file, not a tensor, so
@@ -648,7 +674,8 @@ Result<Graph> read_tflite(std::span<const std::uint8_t> bytes) {
     if (const char* parameter = parameter_name(op.kind); parameter && in.size() > 1 && in[1] >= 0) {
       const GraphTensor& p = g.tensors[static_cast<std::size_t>(in[1])];
       if (p.type != ElementType::int32 || !p.constant())
-        return Error{where + op_name(op.kind) + "'s " + parameter + " (input 1) is not an int32 constant"};
+        return Error{where + op_name(op.kind) + "'s " + parameter +
+                     " (input 1) is not an int32 constant"};
     }
     // Everything but shapes and paddings must be fp32 by now (fp16 only ever feeds a DEQUANTIZE).
     for (std::size_t i = 0; i < in.size(); ++i) {
@@ -660,8 +687,10 @@ Result<Graph> read_tflite(std::span<const std::uint8_t> bytes) {
     }
     if (result.type != ElementType::float32) return Error{where + "its output is not float32"};
     for (int i : in)
-      if (i >= 0 && !written[static_cast<std::size_t>(i)] && !g.tensors[static_cast<std::size_t>(i)].constant())
-        return Error{where + "reads tensor " + std::to_string(i) + " before any operator writes it"};
+      if (i >= 0 && !written[static_cast<std::size_t>(i)] &&
+          !g.tensors[static_cast<std::size_t>(i)].constant())
+        return Error{where + "reads tensor " + std::to_string(i) +
+                     " before any operator writes it"};
     op.inputs = std::move(in);
     op.outputs = std::move(out);
     if (auto s = read_options(op, *t, where); !s) return Error{s.error()};

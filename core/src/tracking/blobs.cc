@@ -117,9 +117,11 @@ void BlobLabeller::label(const std::uint8_t* mask, int w, int h, int min_cells) 
   // Keep the large ones, largest first.
   int kept = 0;
   for (int i = 0; i < roots; ++i)
-    if (scratch_[static_cast<std::size_t>(i)].moments.n >= min_cells) order_[static_cast<std::size_t>(kept++)] = i;
+    if (scratch_[static_cast<std::size_t>(i)].moments.n >= min_cells)
+      order_[static_cast<std::size_t>(kept++)] = i;
   std::sort(order_.begin(), order_.begin() + kept, [&](int a, int b) {
-    return scratch_[static_cast<std::size_t>(a)].moments.n > scratch_[static_cast<std::size_t>(b)].moments.n;
+    return scratch_[static_cast<std::size_t>(a)].moments.n >
+           scratch_[static_cast<std::size_t>(b)].moments.n;
   });
   const int max_blobs = static_cast<int>(blobs_.size());
   if (kept > max_blobs) overflowed_ = true;

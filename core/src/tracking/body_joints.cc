@@ -48,8 +48,8 @@ bool JointEstimator::body_frame(const PartTracker& parts, Frame& f) const {
   f.belt_half = belt.ellipse.half_length() * std::abs(belt.ellipse.axis.dot(f.e_h));
   // A belt partly hidden (a hand across it, shade) is shorter than it is: use its usual width
   // for the body's size then.
-  const bool whole = belt.status == PartStatus::found && !belt.merged &&
-                     belt.area_seen >= 0.8f * belt.area_ref;
+  const bool whole =
+      belt.status == PartStatus::found && !belt.merged && belt.area_seen >= 0.8f * belt.area_ref;
   if (!whole && belt_ratio_ > 0) f.belt_half = belt_ratio_ * f.unit;
   return true;
 }
@@ -140,14 +140,19 @@ bool JointEstimator::calibrate(const PartTracker& parts, const Joints2& truth) {
   m.waist = local(T(Joint::waist) - f.origin);
   const Eigen::Vector2f neck = T(Joint::neck);
   const float half = std::max(f.belt_half, 1.0f);
-  m.shoulder_width = 0.5f * (std::abs((T(Joint::left_shoulder) - neck).dot(f.e_h)) +
-                             std::abs((T(Joint::right_shoulder) - neck).dot(f.e_h))) / half;
-  m.shoulder_drop = 0.5f * ((T(Joint::left_shoulder) - neck).dot(f.e_v) +
-                            (T(Joint::right_shoulder) - neck).dot(f.e_v)) / f.unit;
+  m.shoulder_width = 0.5f *
+                     (std::abs((T(Joint::left_shoulder) - neck).dot(f.e_h)) +
+                      std::abs((T(Joint::right_shoulder) - neck).dot(f.e_h))) /
+                     half;
+  m.shoulder_drop =
+      0.5f *
+      ((T(Joint::left_shoulder) - neck).dot(f.e_v) + (T(Joint::right_shoulder) - neck).dot(f.e_v)) /
+      f.unit;
   float elbow = 0, wrist = 0;
   for (auto [hand, shoulder, e, w] :
        {std::tuple{Part::left_hand, Joint::left_shoulder, Joint::left_elbow, Joint::left_wrist},
-        std::tuple{Part::right_hand, Joint::right_shoulder, Joint::right_elbow, Joint::right_wrist}}) {
+        std::tuple{Part::right_hand, Joint::right_shoulder, Joint::right_elbow,
+                   Joint::right_wrist}}) {
     const Ellipse& el = parts.part(hand).ellipse;
     const Eigen::Vector2f a = away_from(el, T(shoulder));
     const float l = std::max(el.half_length(), 1.0f);
@@ -158,14 +163,19 @@ bool JointEstimator::calibrate(const PartTracker& parts, const Joints2& truth) {
   m.wrist_along = wrist;
   if (body_ == BodyKind::full) {
     const Eigen::Vector2f o = f.origin;
-    m.hip_width = 0.5f * (std::abs((T(Joint::left_hip) - o).dot(f.e_h)) +
-                          std::abs((T(Joint::right_hip) - o).dot(f.e_h))) / half;
-    m.hip_drop = 0.5f * ((T(Joint::left_hip) - o).dot(f.e_v) + (T(Joint::right_hip) - o).dot(f.e_v)) /
+    m.hip_width = 0.5f *
+                  (std::abs((T(Joint::left_hip) - o).dot(f.e_h)) +
+                   std::abs((T(Joint::right_hip) - o).dot(f.e_h))) /
+                  half;
+    m.hip_drop = 0.5f *
+                 ((T(Joint::left_hip) - o).dot(f.e_v) + (T(Joint::right_hip) - o).dot(f.e_v)) /
                  f.unit;
     if (parts.part(Part::left_foot).status == PartStatus::found &&
         parts.part(Part::right_foot).status == PartStatus::found) {
-      const BodyOffset la = local(T(Joint::left_ankle) - parts.part(Part::left_foot).ellipse.centre);
-      const BodyOffset ra = local(T(Joint::right_ankle) - parts.part(Part::right_foot).ellipse.centre);
+      const BodyOffset la =
+          local(T(Joint::left_ankle) - parts.part(Part::left_foot).ellipse.centre);
+      const BodyOffset ra =
+          local(T(Joint::right_ankle) - parts.part(Part::right_foot).ellipse.centre);
       m.ankle = {0.5f * (la.h + ra.h), 0.5f * (la.v + ra.v)};
     }
   }

@@ -33,7 +33,8 @@ struct I420Reader {
     const std::uint8_t* p = y + static_cast<std::ptrdiff_t>(2 * yy) * sy + 2 * x;
     const std::uint8_t* q = p + sy;
     return {static_cast<std::uint8_t>((p[0] + p[1] + q[0] + q[1] + 2) >> 2),
-            u[static_cast<std::ptrdiff_t>(yy) * su + x], v[static_cast<std::ptrdiff_t>(yy) * sv + x]};
+            u[static_cast<std::ptrdiff_t>(yy) * su + x],
+            v[static_cast<std::ptrdiff_t>(yy) * sv + x]};
   }
 };
 
@@ -141,8 +142,10 @@ void CellClassifier::run(const ImageView& view, Reader read, CellMasks& out) {
 
 void CellClassifier::classify(const ImageView& view, CellMasks& out) {
   if (view.format == PixelFormat::i420) {
-    run(view, I420Reader{view.planes[0], view.planes[1], view.planes[2], view.strides[0],
-                         view.strides[1], view.strides[2]}, out);
+    run(view,
+        I420Reader{view.planes[0], view.planes[1], view.planes[2], view.strides[0], view.strides[1],
+                   view.strides[2]},
+        out);
   } else {
     const bool bgr = view.format == PixelFormat::bgr;
     run(view, PackedReader{view.planes[0], view.strides[0], bgr ? 2 : 0, bgr ? 0 : 2}, out);
@@ -153,8 +156,8 @@ void CellClassifier::learn_background(const ImageView& view) {
   const bool packed = view.format != PixelFormat::i420;
   const PackedReader pr{view.planes[0], view.strides[0], view.format == PixelFormat::bgr ? 2 : 0,
                         view.format == PixelFormat::bgr ? 0 : 2};
-  const I420Reader yr{view.planes[0], view.planes[1], view.planes[2], view.strides[0],
-                      view.strides[1], view.strides[2]};
+  const I420Reader yr{view.planes[0],  view.planes[1],  view.planes[2],
+                      view.strides[0], view.strides[1], view.strides[2]};
   const int n = background_frames_ + 1;
   for (int y = 0; y < height_; ++y)
     for (int x = 0; x < width_; ++x) {

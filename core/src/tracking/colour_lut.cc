@@ -31,9 +31,12 @@ bool is_gold(std::uint8_t r, std::uint8_t g, std::uint8_t b, const GoldColour& g
   if (s < gold.min_saturation) return false;
   float h = 0;
   const float d = mx - mn;
-  if (mx == R) h = 60.0f * std::fmod((G - B) / d + 6.0f, 6.0f);
-  else if (mx == G) h = 60.0f * ((B - R) / d + 2.0f);
-  else h = 60.0f * ((R - G) / d + 4.0f);
+  if (mx == R)
+    h = 60.0f * std::fmod((G - B) / d + 6.0f, 6.0f);
+  else if (mx == G)
+    h = 60.0f * ((B - R) / d + 2.0f);
+  else
+    h = 60.0f * ((R - G) / d + 4.0f);
   return h >= gold.hue_min_deg && h <= gold.hue_max_deg;
 }
 

@@ -62,8 +62,7 @@ Status check_view(const ImageView& view, int expected_width, int expected_height
         return Error{"frame: I420 plane stride less than the plane's width"};
       return Ok{};
   }
-  return Error{"frame: unsupported pixel format " +
-               std::to_string(static_cast<int>(view.format))};
+  return Error{"frame: unsupported pixel format " + std::to_string(static_cast<int>(view.format))};
 }
 
 }  // namespace mocap::tracking

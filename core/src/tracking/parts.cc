@@ -34,7 +34,8 @@ bool inside(const std::array<Eigen::Vector2f, 4>& q, const Eigen::Vector2f& p) {
 // The blob whose cells include the point (px), or -1: a part predicted onto a blob is in it,
 // however far its centre is from the blob's (a hand over the face, a face under a hand).
 int blob_under(const BlobLabeller& skin, const Eigen::Vector2f& p, int nblobs) {
-  const int x = static_cast<int>(std::floor(p.x() / 2)), y = static_cast<int>(std::floor(p.y() / 2));
+  const int x = static_cast<int>(std::floor(p.x() / 2)),
+            y = static_cast<int>(std::floor(p.y() / 2));
   for (int r = 0; r < skin.run_count(); ++r) {
     const Run& run = skin.runs()[r];
     if (run.y == y && run.x0 <= x && x <= run.x1) return run.label < nblobs ? run.label : -1;
@@ -146,22 +147,26 @@ void PartTracker::match_skin(const BlobLabeller& skin) {
     std::array<int, kPartCount> who{};
     int n = 0;
     for (int p = 0; p < nparts; ++p)
-      if (p != index(Part::belt) && best[static_cast<std::size_t>(p)] == b) who[static_cast<std::size_t>(n++)] = p;
+      if (p != index(Part::belt) && best[static_cast<std::size_t>(p)] == b)
+        who[static_cast<std::size_t>(n++)] = p;
     std::array<Eigen::Matrix2f, kPartCount> inv{};
     std::array<Moments, kPartCount> share{};
     for (int i = 0; i < n; ++i) {
       const auto k = static_cast<std::size_t>(who[static_cast<std::size_t>(i)]);
-      inv[static_cast<std::size_t>(i)] = (shape(parts_[k]) + 4.0f * Eigen::Matrix2f::Identity()).inverse();
+      inv[static_cast<std::size_t>(i)] =
+          (shape(parts_[k]) + 4.0f * Eigen::Matrix2f::Identity()).inverse();
     }
     for (int r = 0; r < skin.run_count(); ++r) {
       const Run& run = skin.runs()[r];
       if (run.label != b) continue;
       for (int x = run.x0; x <= run.x1; ++x) {
-        const Eigen::Vector2f px(2.0f * static_cast<float>(x) + 0.5f, 2.0f * static_cast<float>(run.y) + 0.5f);
+        const Eigen::Vector2f px(2.0f * static_cast<float>(x) + 0.5f,
+                                 2.0f * static_cast<float>(run.y) + 0.5f);
         int pick = 0;
         float bd = kInf;
         for (int i = 0; i < n; ++i) {
-          const Eigen::Vector2f d = px - pc[static_cast<std::size_t>(who[static_cast<std::size_t>(i)])];
+          const Eigen::Vector2f d =
+              px - pc[static_cast<std::size_t>(who[static_cast<std::size_t>(i)])];
           const float dd = d.dot(inv[static_cast<std::size_t>(i)] * d);
           if (dd < bd) bd = dd, pick = i;
         }
@@ -171,7 +176,8 @@ void PartTracker::match_skin(const BlobLabeller& skin) {
     // A claimant left with a sliver was not really there (hidden): its cells go to the largest.
     int largest = 0;
     for (int i = 1; i < n; ++i)
-      if (share[static_cast<std::size_t>(i)].n > share[static_cast<std::size_t>(largest)].n) largest = i;
+      if (share[static_cast<std::size_t>(i)].n > share[static_cast<std::size_t>(largest)].n)
+        largest = i;
     int kept = 0;
     std::array<bool, kPartCount> keep{};
     for (int i = 0; i < n; ++i) {
@@ -179,7 +185,8 @@ void PartTracker::match_skin(const BlobLabeller& skin) {
       keep[static_cast<std::size_t>(i)] =
           i == largest || s.area_ref <= 0 ||
           4.0 * share[static_cast<std::size_t>(i)].n >= 0.3 * s.area_ref;
-      if (!keep[static_cast<std::size_t>(i)]) share[static_cast<std::size_t>(largest)].add(share[static_cast<std::size_t>(i)]);
+      if (!keep[static_cast<std::size_t>(i)])
+        share[static_cast<std::size_t>(largest)].add(share[static_cast<std::size_t>(i)]);
       kept += keep[static_cast<std::size_t>(i)];
     }
     for (int i = 0; i < n; ++i) {
@@ -222,10 +229,12 @@ void PartTracker::find_lost_skin(const BlobLabeller& skin, const std::array<bool
   std::array<bool, 64> used = used_in;
   const int nblobs = std::min(skin.blob_count(), kMaxBlobsSeen);
   const PartState& belt = parts_[static_cast<std::size_t>(index(Part::belt))];
-  const bool have_belt = belt.status != PartStatus::lost || has_seen_[static_cast<std::size_t>(index(Part::belt))];
-  const Eigen::Vector2f waist = has_seen_[static_cast<std::size_t>(index(Part::belt))]
-                                    ? ellipse_of(seen_[static_cast<std::size_t>(index(Part::belt))]).centre
-                                    : belt.ellipse.centre;
+  const bool have_belt =
+      belt.status != PartStatus::lost || has_seen_[static_cast<std::size_t>(index(Part::belt))];
+  const Eigen::Vector2f waist =
+      has_seen_[static_cast<std::size_t>(index(Part::belt))]
+          ? ellipse_of(seen_[static_cast<std::size_t>(index(Part::belt))]).centre
+          : belt.ellipse.centre;
   // Lost parts, and predicted ones not matched this frame (a part that reappears away from its
   // prediction is taken back by where it is on the body).
   // Merged hands too: a hand whose prediction sat on another part while the hand itself moved
@@ -278,10 +287,13 @@ void PartTracker::find_lost_skin(const BlobLabeller& skin, const std::array<bool
       if (aspect(e) > options_.head_max_aspect) continue;
       if (have_belt && e.centre.y() > waist.y() - 20.0f) continue;
       const PartState& h = parts_[static_cast<std::size_t>(index(Part::head))];
-      if (h.area_ref > 0 && (e.area_px < 0.5f * h.area_ref || e.area_px > 2.0f * h.area_ref)) continue;
+      if (h.area_ref > 0 && (e.area_px < 0.5f * h.area_ref || e.area_px > 2.0f * h.area_ref))
+        continue;
       if (have_belt && torso_ref_ > 0) {
         const Eigen::Vector2f d = e.centre - waist;
-        if (std::abs(d.x()) > 0.6f * torso_ref_ || -d.y() < 0.6f * torso_ref_ || -d.y() > 1.4f * torso_ref_) continue;
+        if (std::abs(d.x()) > 0.6f * torso_ref_ || -d.y() < 0.6f * torso_ref_ ||
+            -d.y() > 1.4f * torso_ref_)
+          continue;
       }
       if (pick < 0 || skin.blob(b).moments.n > skin.blob(pick).moments.n) pick = b;
     }
@@ -289,9 +301,10 @@ void PartTracker::find_lost_skin(const BlobLabeller& skin, const std::array<bool
   }
   // Torso scale for the leg zone: head to belt.
   const PartState& head = parts_[static_cast<std::size_t>(index(Part::head))];
-  const Eigen::Vector2f head_c = has_seen_[static_cast<std::size_t>(index(Part::head))]
-                                     ? ellipse_of(seen_[static_cast<std::size_t>(index(Part::head))]).centre
-                                     : head.ellipse.centre;
+  const Eigen::Vector2f head_c =
+      has_seen_[static_cast<std::size_t>(index(Part::head))]
+          ? ellipse_of(seen_[static_cast<std::size_t>(index(Part::head))]).centre
+          : head.ellipse.centre;
   const bool full = options_.body == BodyKind::full;
   const float torso = have_belt ? std::max(waist.y() - head_c.y(), 40.0f) : 100.0f;
   // Feet are skin too: never taken for hands, whichever body is tracked.
@@ -311,8 +324,10 @@ void PartTracker::find_lost_skin(const BlobLabeller& skin, const std::array<bool
       if (!feet && have_belt && torso_ref_ > 0 &&
           (e.centre - (head_c + 0.3f * (waist - head_c))).norm() > 1.7f * torso_ref_)
         continue;
-      if (c[0] < 0) c[0] = b;
-      else if (c[1] < 0) c[1] = b;
+      if (c[0] < 0)
+        c[0] = b;
+      else if (c[1] < 0)
+        c[1] = b;
     }
     if (c[0] < 0) return;
     if (need_l && !plausible(left, c[0]) && !need_r) return;
@@ -366,14 +381,16 @@ void PartTracker::finish(Part p, const Moments* m, bool merged) {
     // hides it: trust their motion less or not at all.
     const bool sliver = s.area_ref > 0 && e.area_px < 0.35f * s.area_ref;
     const float gain = sliver ? 0.0f : merged ? 0.2f : 0.5f;
-    s.velocity = s.status == PartStatus::lost
-                     ? Eigen::Vector2f::Zero()
-                     : Eigen::Vector2f((1 - gain) * s.velocity + gain * (e.centre - s.ellipse.centre));
+    s.velocity =
+        s.status == PartStatus::lost
+            ? Eigen::Vector2f::Zero()
+            : Eigen::Vector2f((1 - gain) * s.velocity + gain * (e.centre - s.ellipse.centre));
     if (sliver) s.velocity *= 0.5f;
     const float speed = s.velocity.norm();
     if (speed > options_.max_speed_px) s.velocity *= options_.max_speed_px / speed;
     s.area_seen = e.area_px;
-    if (!merged && (s.area_ref <= 0 || (e.area_px > 0.6f * s.area_ref && e.area_px < 1.6f * s.area_ref))) {
+    if (!merged &&
+        (s.area_ref <= 0 || (e.area_px > 0.6f * s.area_ref && e.area_px < 1.6f * s.area_ref))) {
       const bool first = s.area_ref <= 0;
       s.area_ref = first ? e.area_px : 0.9f * s.area_ref + 0.1f * e.area_px;
       // Hands turn and foreshorten: their shape memory follows fast; face and belt slowly.
@@ -395,7 +412,8 @@ void PartTracker::finish(Part p, const Moments* m, bool merged) {
   s.confidence *= 0.75f;
   s.status = PartStatus::predicted;
   const bool body_part = p == Part::head || p == Part::belt;
-  if (s.missing > (body_part ? options_.max_predicted_body_frames : options_.max_predicted_frames)) {
+  if (s.missing >
+      (body_part ? options_.max_predicted_body_frames : options_.max_predicted_frames)) {
     s.status = PartStatus::lost;
     s.confidence = 0;
     s.velocity.setZero();
@@ -451,8 +469,10 @@ void PartTracker::add_cues(const std::array<Eigen::Vector2f, 4>* torso_quad,
     const Eigen::Vector2f at = 0.5f * (part(a).ellipse.centre + part(b).ellipse.centre);
     // Skin on skin: the split follows the predictions, so the areas say little; weak cue.
     const float conf = std::min(0.7f, 0.5f + 0.5f * std::abs(ra - rb));
-    if (ra > rb) cue(a, b, at, conf);
-    else cue(b, a, at, conf);
+    if (ra > rb)
+      cue(a, b, at, conf);
+    else
+      cue(b, a, at, conf);
   }
   // A hand that vanished where the face is went behind the head.
   const PartState& face = part(Part::head);
@@ -481,9 +501,12 @@ void PartTracker::add_cues(const std::array<Eigen::Vector2f, 4>* torso_quad,
       continue;
     }
     if (torso_quad == nullptr || !inside(*torso_quad, c)) continue;
-    if (s.status == PartStatus::predicted) cue(Part::belt, h, c, 0.8f);
-    else if (rh > 0.75f && !s.merged) cue(h, Part::belt, c, 0.75f);
-    else if (rh < 0.5f) cue(Part::belt, h, c, 0.65f);
+    if (s.status == PartStatus::predicted)
+      cue(Part::belt, h, c, 0.8f);
+    else if (rh > 0.75f && !s.merged)
+      cue(h, Part::belt, c, 0.75f);
+    else if (rh < 0.5f)
+      cue(Part::belt, h, c, 0.65f);
   }
 }
 

@@ -116,9 +116,12 @@ Result<SkinModel> SkinModel::train(const std::vector<SkinSample>& samples,
     double tp = 0, fp = 0, fn = 0;
     for (std::size_t i = 0; i < samples.size(); ++i) {
       const bool yes = ratio[static_cast<std::size_t>(cell_of[i])] > t;
-      if (yes && samples[i].skin) ++tp;
-      else if (yes) ++fp;
-      else if (samples[i].skin) ++fn;
+      if (yes && samples[i].skin)
+        ++tp;
+      else if (yes)
+        ++fp;
+      else if (samples[i].skin)
+        ++fn;
     }
     const float f1 = static_cast<float>(2 * tp / std::max(1.0, 2 * tp + fp + fn));
     if (f1 > best_f1) best_f1 = f1, best_t = t;
@@ -158,15 +161,14 @@ Result<SkinModel> SkinModel::parse(std::string_view text) {
   const auto field = [&](std::string_view key, std::string_view& value) -> bool {
     const std::string_view line = next_line(text);
     ++line_no;
-    if (line.substr(0, key.size()) != key || line.size() <= key.size() ||
-        line[key.size()] != ' ')
+    if (line.substr(0, key.size()) != key || line.size() <= key.size() || line[key.size()] != ' ')
       return false;
     value = line.substr(key.size() + 1);
     return true;
   };
   ++line_no;
-  if (next_line(text) != kMagic) return bad("not a mocap skin model (expected \"" +
-                                            std::string(kMagic) + "\")");
+  if (next_line(text) != kMagic)
+    return bad("not a mocap skin model (expected \"" + std::string(kMagic) + "\")");
   std::string_view v;
   if (!field("luma_bands", v) || v != std::to_string(kLumaBands))
     return bad("expected luma_bands " + std::to_string(kLumaBands));
@@ -246,7 +248,8 @@ void split_samples(const std::vector<SkinSample>& all, int k, std::vector<SkinSa
   train.clear();
   held_out.clear();
   for (std::size_t i = 0; i < all.size(); ++i)
-    (static_cast<int>(i % static_cast<std::size_t>(k)) == k - 1 ? held_out : train).push_back(all[i]);
+    (static_cast<int>(i % static_cast<std::size_t>(k)) == k - 1 ? held_out : train)
+        .push_back(all[i]);
 }
 
 }  // namespace mocap::tracking

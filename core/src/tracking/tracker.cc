@@ -54,8 +54,8 @@ Status Tracker::track(const ImageView& view, TrackedFrame& out) {
   const int min_cells = config_.parts.min_blob_cells;
   skin_blobs_.label(masks_.skin.data(), masks_.width, masks_.height, min_cells);
   gold_blobs_.label(masks_.gold.data(), masks_.width, masks_.height, min_cells);
-  parts_.update(skin_blobs_, gold_blobs_,
-                joints_.has_torso() ? &joints_.torso_quad() : nullptr, out.evidence);
+  parts_.update(skin_blobs_, gold_blobs_, joints_.has_torso() ? &joints_.torso_quad() : nullptr,
+                out.evidence);
   joints_.estimate(parts_, out.joints);
   out.frame = frames_++;
   out.all_parts_found = parts_.all_found();

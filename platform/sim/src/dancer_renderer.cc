@@ -149,9 +149,11 @@ void DancerRenderer::render(const Joints3& pose, float body_height_px,
           if (f == HeadFeature::hair) labels[col] = static_cast<std::uint8_t>(PartLabel::costume);
           if (f != HeadFeature::skin) {
             Material m = material;
-            m.albedo = f == HeadFeature::hair ? cv::Vec3d(look_.hair[0], look_.hair[1], look_.hair[2])
-                       : f == HeadFeature::eye ? cv::Vec3d(45, 40, 40)
-                                               : cv::Vec3d(0.55 * m.albedo[0], 0.5 * m.albedo[1], 0.85 * m.albedo[2]);
+            m.albedo = f == HeadFeature::hair
+                           ? cv::Vec3d(look_.hair[0], look_.hair[1], look_.hair[2])
+                       : f == HeadFeature::eye
+                           ? cv::Vec3d(45, 40, 40)
+                           : cv::Vec3d(0.55 * m.albedo[0], 0.5 * m.albedo[1], 0.85 * m.albedo[2]);
             colour[col] = shade(m, hit.normal);
             continue;
           }

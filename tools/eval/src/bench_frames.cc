@@ -6,9 +6,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include "mocap/core/bvh.h"
-#include "mocap/eval/alloc_counter.h"
 #include "mocap/core/scene.h"
 #include "mocap/core/skeleton_map.h"
+#include "mocap/eval/alloc_counter.h"
 #include "mocap/sim/pose_source.h"
 #include "mocap/sim/simulated_camera.h"
 
@@ -16,7 +16,8 @@ namespace mocap::eval {
 
 tracking::ImageView bench_view(const cv::Mat& m, bool i420) {
   return i420 ? tracking::i420_view(m.data, m.cols, m.rows * 2 / 3)
-              : tracking::packed_view(tracking::PixelFormat::bgr, m.data, m.cols, m.rows, static_cast<int>(m.step));
+              : tracking::packed_view(tracking::PixelFormat::bgr, m.data, m.cols, m.rows,
+                                      static_cast<int>(m.step));
 }
 
 Result<BenchFrames> render_bench_frames(std::string_view bvh_text, int frames) {
@@ -29,8 +30,12 @@ Result<BenchFrames> render_bench_frames(std::string_view bvh_text, int frames) {
   so.noise_px = 0;
   auto scene = make_scene(model_positions(*clip, *map), clip->frame_time, so);
   if (!scene) return Error{"scene: " + scene.error()};
-  const auto n = std::min<std::size_t>(scene->truth.size(), static_cast<std::size_t>(std::max(frames, 1)));
-  const sim::ClipPoses poses(std::vector<Joints3>(scene->truth.begin(), scene->truth.begin() + static_cast<std::ptrdiff_t>(n)), scene->fps);
+  const auto n =
+      std::min<std::size_t>(scene->truth.size(), static_cast<std::size_t>(std::max(frames, 1)));
+  const sim::ClipPoses poses(
+      std::vector<Joints3>(scene->truth.begin(),
+                           scene->truth.begin() + static_cast<std::ptrdiff_t>(n)),
+      scene->fps);
   Joints3 off_stage = sim::zero_joints();
   for (auto& p : off_stage) p = Eigen::Vector3f(-1e5f, 0, 0);
   const sim::StillPose empty(off_stage, 1.0);
@@ -38,7 +43,8 @@ Result<BenchFrames> render_bench_frames(std::string_view bvh_text, int frames) {
   co.fps = scene->fps;
   auto camera = sim::SimulatedCamera::create(co, poses);
   auto empty_camera = sim::SimulatedCamera::create(co, empty);
-  if (!camera || !empty_camera) return Error{"camera: " + (camera ? empty_camera.error() : camera.error())};
+  if (!camera || !empty_camera)
+    return Error{"camera: " + (camera ? empty_camera.error() : camera.error())};
   BenchFrames out;
   out.fps = scene->fps;
   sim::FrameTruth truth = camera->allocate_truth();
@@ -57,7 +63,8 @@ Result<BenchFrames> render_bench_frames(std::string_view bvh_text, int frames) {
 }
 
 PipelineTiming time_pipeline(const BenchFrames& frames, const TrackFn& track,
-                             const tracking::SmootherOptions& smoother_options, const DecoderConfig& decoder_config,
+                             const tracking::SmootherOptions& smoother_options,
+                             const DecoderConfig& decoder_config,
                              const std::vector<const UnaryCost*>& unary_costs, bool evidence) {
   tracking::FixedLagSmoother smoother(smoother_options);
   FlipDecoder decoder(decoder_config);

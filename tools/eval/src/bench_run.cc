@@ -22,8 +22,8 @@ struct Timed {
   double nodes_per_frame = 0;
 };
 
-// Decodes `frames` frames with the first pose known; the best time of `repeats` runs. Allocations are counted after a
-// warm-up of lag + 2 frames (the decoder allocates only in its constructor).
+// Decodes `frames` frames with the first pose known; the best time of `repeats` runs. Allocations
+// are counted after a warm-up of lag + 2 frames (the decoder allocates only in its constructor).
 Timed run(const Scene& scene, DecoderConfig config, std::size_t frames, int repeats,
           const std::vector<ImageEvidence>& evidence, const std::vector<const UnaryCost*>& unary) {
   Timed best;
@@ -109,7 +109,8 @@ Result<nlohmann::json> run_bench(std::string_view bvh_text, const BenchOptions& 
       j["evidence_cues_per_frame_" + name] =
           static_cast<double>(sim.cues() + scale.cues()) / frames;
     }
-    const Timed fast = run(*scene, config, scene->observed.size(), options.repeats, evidence, unary);
+    const Timed fast =
+        run(*scene, config, scene->observed.size(), options.repeats, evidence, unary);
     j["frames_" + name] = scene->observed.size();
     j["decode_us_per_frame_" + name] = fast.us_per_frame;
     j["frames_per_second_" + name] = 1e6 / fast.us_per_frame;

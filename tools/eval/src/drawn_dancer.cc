@@ -25,10 +25,10 @@ cv::Point fx(cv::Point2f p) {
 void capsule(cv::Mat& img, cv::Point2f a, cv::Point2f b, float width, const cv::Scalar& c) {
   cv::line(img, fx(a), fx(b), c, std::max(1, static_cast<int>(std::lround(width))), cv::LINE_8,
            kShift);
-  cv::circle(img, fx(a), static_cast<int>(width * 0.5f * (1 << kShift)), c, cv::FILLED,
-             cv::LINE_8, kShift);
-  cv::circle(img, fx(b), static_cast<int>(width * 0.5f * (1 << kShift)), c, cv::FILLED,
-             cv::LINE_8, kShift);
+  cv::circle(img, fx(a), static_cast<int>(width * 0.5f * (1 << kShift)), c, cv::FILLED, cv::LINE_8,
+             kShift);
+  cv::circle(img, fx(b), static_cast<int>(width * 0.5f * (1 << kShift)), c, cv::FILLED, cv::LINE_8,
+             kShift);
 }
 
 struct Piece {
@@ -66,15 +66,17 @@ void draw_dancer(cv::Mat& img, const Joints3& p, const DancerLook& look) {
                     neck = at(p, J::neck), head = at(p, J::head);
   enum { kTorso, kHead, kLUpper, kRUpper, kLFore, kRFore, kLLeg, kRLeg };
   // The torso (with its belt) wins ties with the legs: the belt is worn over the dress.
-  std::array<Piece, 8> pieces{{{0.5f * (depth(p, J::neck) + depth(p, J::waist)) + 0.5f, kTorso},
-                               {depth(p, J::head) + 1.0f, kHead},
-                               {0.5f * (depth(p, J::left_shoulder) + depth(p, J::left_elbow)), kLUpper},
-                               {0.5f * (depth(p, J::right_shoulder) + depth(p, J::right_elbow)), kRUpper},
-                               {0.5f * (depth(p, J::left_elbow) + depth(p, J::left_wrist)), kLFore},
-                               {0.5f * (depth(p, J::right_elbow) + depth(p, J::right_wrist)), kRFore},
-                               {0.5f * (depth(p, J::left_hip) + depth(p, J::left_ankle)), kLLeg},
-                               {0.5f * (depth(p, J::right_hip) + depth(p, J::right_ankle)), kRLeg}}};
-  std::stable_sort(pieces.begin(), pieces.end(), [](const Piece& a, const Piece& b) { return a.z < b.z; });
+  std::array<Piece, 8> pieces{
+      {{0.5f * (depth(p, J::neck) + depth(p, J::waist)) + 0.5f, kTorso},
+       {depth(p, J::head) + 1.0f, kHead},
+       {0.5f * (depth(p, J::left_shoulder) + depth(p, J::left_elbow)), kLUpper},
+       {0.5f * (depth(p, J::right_shoulder) + depth(p, J::right_elbow)), kRUpper},
+       {0.5f * (depth(p, J::left_elbow) + depth(p, J::left_wrist)), kLFore},
+       {0.5f * (depth(p, J::right_elbow) + depth(p, J::right_wrist)), kRFore},
+       {0.5f * (depth(p, J::left_hip) + depth(p, J::left_ankle)), kLLeg},
+       {0.5f * (depth(p, J::right_hip) + depth(p, J::right_ankle)), kRLeg}}};
+  std::stable_sort(pieces.begin(), pieces.end(),
+                   [](const Piece& a, const Piece& b) { return a.z < b.z; });
   const auto arm_fore = [&](J e, J w) {
     const cv::Point2f a = at(p, e), b = at(p, w);
     cv::Point2f d = b - a;
@@ -87,9 +89,10 @@ void draw_dancer(cv::Mat& img, const Joints3& p, const DancerLook& look) {
     capsule(img, at(p, hip), at(p, knee), 34 * s, look.costume);
     capsule(img, at(p, knee), at(p, ankle), 26 * s, look.costume);
     const cv::Point2f a = at(p, ankle);
-    cv::ellipse(img, fx(a + cv::Point2f(0, 10 * s)),
-                cv::Size(static_cast<int>(16 * s * (1 << kShift)), static_cast<int>(9 * s * (1 << kShift))),
-                0, 0, 360, look.skin, cv::FILLED, cv::LINE_8, kShift);
+    cv::ellipse(
+        img, fx(a + cv::Point2f(0, 10 * s)),
+        cv::Size(static_cast<int>(16 * s * (1 << kShift)), static_cast<int>(9 * s * (1 << kShift))),
+        0, 0, 360, look.skin, cv::FILLED, cv::LINE_8, kShift);
   };
   for (const Piece& piece : pieces) {
     switch (piece.kind) {
@@ -110,7 +113,8 @@ void draw_dancer(cv::Mat& img, const Joints3& p, const DancerLook& look) {
         const float angle = std::atan2(up.y, up.x) * 180.0f / 3.14159265f;
         capsule(img, neck, head, 14 * s, look.skin);  // the neck
         cv::ellipse(img, fx(head + up * (8 * s / n)),
-                    cv::Size(static_cast<int>(27 * s * (1 << kShift)), static_cast<int>(21 * s * (1 << kShift))),
+                    cv::Size(static_cast<int>(27 * s * (1 << kShift)),
+                             static_cast<int>(21 * s * (1 << kShift))),
                     angle, 0, 360, look.skin, cv::FILLED, cv::LINE_8, kShift);
         break;
       }

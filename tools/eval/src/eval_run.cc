@@ -221,7 +221,8 @@ nlohmann::json calibration_json(const Scene& scene, const std::vector<PoseEstima
   j["margin_bins"] = margins;
   nlohmann::json zs = nlohmann::json::array();
   for (std::size_t k = 0; k < kKnots; ++k)
-    zs.push_back({{"from", kConfidenceMarginKnots[k]}, {"count", z_count[k]}, {"right", z_right[k]}});
+    zs.push_back(
+        {{"from", kConfidenceMarginKnots[k]}, {"count", z_count[k]}, {"right", z_right[k]}});
   j["in_plane_z_bins"] = zs;
   nlohmann::json far = nlohmann::json::object();
   for (int l = 0; l < link_count(body); ++l)
@@ -420,9 +421,8 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
   b["toward_camera"] = score_masks(*scene, online, body, [&](std::size_t) {
     return static_cast<FlipMask>((1U << kMaxLinks) - 1);
   });
-  b["true_signs"] = score_masks(*scene, online, body, [&](std::size_t i) {
-    return mask_from_pose(scene->truth[i], body);
-  });
+  b["true_signs"] = score_masks(
+      *scene, online, body, [&](std::size_t i) { return mask_from_pose(scene->truth[i], body); });
   // The same sign choices with continuous depth (depth_model.h) instead of the clamp.
   const auto true_sign = [&](std::size_t i, int l) {
     const Joints3& t = scene->truth[i];
@@ -432,9 +432,9 @@ Result<nlohmann::json> run_eval(std::string_view bvh_text, const EvalOptions& op
   if (init == InitMode::truth) {
     const FlipMask first = mask_from_pose(scene->truth.front(), body);
     b["keep_first"] = score_masks(*scene, online, body, [&](std::size_t) { return first; });
-    b["keep_first_continuous"] = score_smoothed(
-        *scene, online, lengths, config,
-        [&](std::size_t, int l) { return (first >> l & 1U) ? 1 : -1; });
+    b["keep_first_continuous"] =
+        score_smoothed(*scene, online, lengths, config,
+                       [&](std::size_t, int l) { return (first >> l & 1U) ? 1 : -1; });
   }
   return j;
 }

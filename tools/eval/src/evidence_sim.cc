@@ -50,9 +50,8 @@ bool inside(const std::array<Eigen::Vector2f, 4>& poly, const Eigen::Vector2f& p
 OcclusionSimulator::OcclusionSimulator(BodyKind body, const EvidenceSimOptions& options)
     : body_(body),
       options_(options),
-      confidence_(static_cast<float>(options.confidence >= 0
-                                         ? options.confidence
-                                         : std::min(1.0 - options.error_rate, 0.99))),
+      confidence_(static_cast<float>(
+          options.confidence >= 0 ? options.confidence : std::min(1.0 - options.error_rate, 0.99))),
       rng_(options.seed) {}
 
 void OcclusionSimulator::add(ImageEvidence& e, const Joints3& truth, int a, int b,
@@ -81,7 +80,8 @@ ImageEvidence OcclusionSimulator::frame(const Joints3& truth, const Joints2& px)
   const Eigen::Vector2f half = 0.4f * (ls - rs);
   const Eigen::Vector2f w = at(px, Joint::waist);
   const std::array<Eigen::Vector2f, 4> torso =
-      full ? std::array<Eigen::Vector2f, 4>{ls, rs, at(px, Joint::right_hip), at(px, Joint::left_hip)}
+      full ? std::array<Eigen::Vector2f, 4>{ls, rs, at(px, Joint::right_hip),
+                                            at(px, Joint::left_hip)}
            : std::array<Eigen::Vector2f, 4>{ls, rs, w - half, w + half};
   for (int side = 0; side < 2; ++side) {
     const int fa = side == 0 ? link::left_forearm : link::right_forearm;

@@ -11,14 +11,17 @@
 
 namespace mocap::eval {
 
-Result<nlohmann::json> run_keypoints_bench(std::string_view bvh_text, const NetworkTracking& network,
+Result<nlohmann::json> run_keypoints_bench(std::string_view bvh_text,
+                                           const NetworkTracking& network,
                                            const KeypointsBenchOptions& options) {
   auto rendered = render_bench_frames(bvh_text, options.frames);
   if (!rendered) return Error{rendered.error()};
   const auto frames = static_cast<double>(rendered->bgr.size());
   keypoints::KeypointTrackerConfig kc = network.config;
   kc.body = BodyKind::full;
-  const auto make = [&]() { return keypoints::KeypointTracker::create(kc, network.detector, network.landmarks); };
+  const auto make = [&]() {
+    return keypoints::KeypointTracker::create(kc, network.detector, network.landmarks);
+  };
 
   double best_bgr = 1e300, best_yuv = 1e300, best_landmarks = 1e300, best_detector = 1e300;
   double best_pipe = 1e300, best_smooth = 1e300, best_crop = 1e300, best_crop_yuv = 1e300;
@@ -47,22 +50,27 @@ Result<nlohmann::json> run_keypoints_bench(std::string_view bvh_text, const Netw
       tracking::TrackedFrame out;
       (void)(*t)->track(bench_view(rendered->bgr[0], false), out);
       const keypoints::Region region = (*t)->landmarks().region;
-      auto landmarker = keypoints::PoseLandmarker::create(network.landmarks, {kc.threads, kc.heatmap_refinement, kc.world_depth});
+      auto landmarker = keypoints::PoseLandmarker::create(
+          network.landmarks, {kc.threads, kc.heatmap_refinement, kc.world_depth});
       keypoints::DetectorOptions dopt = kc.detector;
       dopt.threads = kc.threads;
       auto detector = keypoints::PoseDetector::create(network.detector, dopt);
-      if (!landmarker || !detector) return Error{"the networks: " + (landmarker ? detector.error() : landmarker.error())};
+      if (!landmarker || !detector)
+        return Error{"the networks: " + (landmarker ? detector.error() : landmarker.error())};
       keypoints::PoseLandmarks pl;
       keypoints::Detections d;
       std::vector<float> tensor(256 * 256 * 3);
       for (bool i420 : {false, true}) {
         const auto& f = i420 ? rendered->yuv : rendered->bgr;
         const auto t0 = BenchClock::now();
-        for (const cv::Mat& m : f) keypoints::region_to_tensor(bench_view(m, i420), region, 256, {0, 1}, tensor.data());
-        (i420 ? best_crop_yuv : best_crop) = std::min(i420 ? best_crop_yuv : best_crop, microseconds(BenchClock::now() - t0) / frames);
+        for (const cv::Mat& m : f)
+          keypoints::region_to_tensor(bench_view(m, i420), region, 256, {0, 1}, tensor.data());
+        (i420 ? best_crop_yuv : best_crop) = std::min(
+            i420 ? best_crop_yuv : best_crop, microseconds(BenchClock::now() - t0) / frames);
       }
       auto t0 = BenchClock::now();
-      for (const cv::Mat& m : rendered->bgr) (void)(*landmarker)->run(bench_view(m, false), region, pl);
+      for (const cv::Mat& m : rendered->bgr)
+        (void)(*landmarker)->run(bench_view(m, false), region, pl);
       best_landmarks = std::min(best_landmarks, microseconds(BenchClock::now() - t0) / frames);
       t0 = BenchClock::now();
       for (const cv::Mat& m : rendered->bgr) (void)(*detector)->detect(bench_view(m, false), d);
@@ -82,7 +90,10 @@ Result<nlohmann::json> run_keypoints_bench(std::string_view bvh_text, const Netw
       dc.scale_evidence_weight = network.depth_weight;
       keypoints::KeypointTracker& tracker = **t;
       const PipelineTiming p = time_pipeline(
-          *rendered, [&](const tracking::ImageView& v, tracking::TrackedFrame& raw) { return tracker.track(v, raw); },
+          *rendered,
+          [&](const tracking::ImageView& v, tracking::TrackedFrame& raw) {
+            return tracker.track(v, raw);
+          },
           smo, dc, options.unary_full, /*evidence=*/true);
       best_pipe = std::min(best_pipe, p.us_per_frame);
       best_smooth = std::min(best_smooth, p.smoothing_us_per_frame);
@@ -106,7 +117,8 @@ Result<nlohmann::json> run_keypoints_bench(std::string_view bvh_text, const Netw
   j["engine_gflops"] = 2.0 * static_cast<double>(macs) / ((best_landmarks - best_crop) * 1e3);
   j["smoothing_us_per_frame"] = best_smooth;
   j["pipeline_us_per_frame"] = best_pipe;
-  j["keypoints_allocations_per_frame"] = counted ? static_cast<double>(allocations) / static_cast<double>(counted) : 0.0;
+  j["keypoints_allocations_per_frame"] =
+      counted ? static_cast<double>(allocations) / static_cast<double>(counted) : 0.0;
   j["allocations_count_malloc"] = counts_malloc();
   return j;
 }

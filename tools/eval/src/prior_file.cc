@@ -22,7 +22,8 @@ Status save_pose_prior(const PosePrior& prior, const std::string& path) {
   const std::vector<std::uint8_t> bytes = prior.serialize();
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) return Error{path + ": cannot create the file"};
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
   out.close();
   if (!out) return Error{path + ": write error"};
   return Ok{};

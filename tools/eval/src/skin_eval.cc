@@ -39,15 +39,21 @@ nlohmann::json score_skin(const tracking::SkinModel& model,
   for (const auto& s : samples) {
     const bool yes = lut.rgb(s.r, s.g, s.b) == tracking::kSkin;
     skin += s.skin;
-    if (yes && s.skin) ++tp;
-    else if (yes) ++fp;
-    else if (s.skin) ++fn;
+    if (yes && s.skin)
+      ++tp;
+    else if (yes)
+      ++fp;
+    else if (s.skin)
+      ++fn;
   }
   const double precision = tp + fp > 0 ? tp / (tp + fp) : 0;
   const double recall = tp + fn > 0 ? tp / (tp + fn) : 0;
   const double f1 = precision + recall > 0 ? 2 * precision * recall / (precision + recall) : 0;
-  return {{"precision", precision}, {"recall", recall}, {"f1", f1},
-          {"samples", samples.size()}, {"skin_samples", skin}};
+  return {{"precision", precision},
+          {"recall", recall},
+          {"f1", f1},
+          {"samples", samples.size()},
+          {"skin_samples", skin}};
 }
 
 }  // namespace mocap::eval

@@ -17,9 +17,9 @@
 #include "mocap/core/scene.h"
 #include "mocap/core/skeleton_map.h"
 #include "mocap/core/tracking/tracker.h"
+#include "mocap/eval/keypoint_snapshot.h"
 #include "mocap/eval/metrics.h"
 #include "mocap/eval/part_sizes.h"
-#include "mocap/eval/keypoint_snapshot.h"
 #include "mocap/eval/track_snapshot.h"
 #include "mocap/firmware/calibration.h"
 #include "mocap/sim/pose_source.h"
@@ -33,8 +33,8 @@ Eigen::Vector2f image_of(const Eigen::Vector3f& p) { return {p.x(), -p.y()}; }
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return std::nan("");
   std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(std::clamp(q * static_cast<double>(v.size() - 1), 0.0,
-                                                      static_cast<double>(v.size() - 1)));
+  const auto i = static_cast<std::size_t>(
+      std::clamp(q * static_cast<double>(v.size() - 1), 0.0, static_cast<double>(v.size() - 1)));
   return v[i];
 }
 
@@ -68,7 +68,9 @@ bool cue_matches_truth(const OcclusionCue& cue, const Joints3& truth) {
     const Eigen::Vector3f& b =
         truth[static_cast<std::size_t>(index(kLinks[static_cast<std::size_t>(l)].child))];
     const Eigen::Vector2f a2 = image_of(a), d = image_of(b) - a2;
-    const float t = d.squaredNorm() > 1e-6f ? std::clamp((cue.at - a2).dot(d) / d.squaredNorm(), 0.0f, 1.0f) : 0.5f;
+    const float t = d.squaredNorm() > 1e-6f
+                        ? std::clamp((cue.at - a2).dot(d) / d.squaredNorm(), 0.0f, 1.0f)
+                        : 0.5f;
     return a.z() + t * (b.z() - a.z());
   };
   return depth_at(cue.front) > depth_at(cue.back);
@@ -88,7 +90,8 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
   if (!scene) return Error{"scene: " + scene.error()};
   const BodyKind body = options.body;
   std::size_t frames = scene->truth.size();
-  if (options.max_frames > 0) frames = std::min(frames, static_cast<std::size_t>(options.max_frames));
+  if (options.max_frames > 0)
+    frames = std::min(frames, static_cast<std::size_t>(options.max_frames));
 
   tracking::TrackerConfig tc;
   tc.body = body;
@@ -139,14 +142,19 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
 
   cv::Mat background(tc.height, tc.width, CV_8UC3), bgr(tc.height, tc.width, CV_8UC3), yuv;
   const auto view_of = [&](const cv::Mat& m) {
-    if (!options.i420) return tracking::packed_view(tracking::PixelFormat::bgr, m.data, m.cols, m.rows, static_cast<int>(m.step));
+    if (!options.i420)
+      return tracking::packed_view(tracking::PixelFormat::bgr, m.data, m.cols, m.rows,
+                                   static_cast<int>(m.step));
     cv::cvtColor(m, yuv, cv::COLOR_BGR2YUV_I420);
     return tracking::i420_view(yuv.data, m.cols, m.rows);
   };
   // The simulated camera films the clip; an empty hall first (the dancer off stage) for the
   // background, as the box would take it before RECORD.
   sim::CameraOptions co;
-  const sim::ClipPoses poses(std::vector<Joints3>(scene->truth.begin(), scene->truth.begin() + static_cast<std::ptrdiff_t>(frames)), scene->fps);
+  const sim::ClipPoses poses(
+      std::vector<Joints3>(scene->truth.begin(),
+                           scene->truth.begin() + static_cast<std::ptrdiff_t>(frames)),
+      scene->fps);
   // --init lengths: the box's take. The dancer holds the calibration pose for the box's window,
   // moves into the clip's first pose, then dances; the decoder gets the lengths the box's
   // calibration measures on the tracked window. Only the clip's frames are scored.
@@ -294,7 +302,8 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
   if (!options.trace_path.empty() && tracker) {
     trace.open(options.trace_path);
     trace << "frame";
-    for (int p = 0; p < tracking::kPartCount; ++p) trace << "," << tracking::part_name(static_cast<tracking::Part>(p));
+    for (int p = 0; p < tracking::kPartCount; ++p)
+      trace << "," << tracking::part_name(static_cast<tracking::Part>(p));
     for (int k = 0; k < joint_count(body); ++k) trace << "," << joint_name(static_cast<Joint>(k));
     trace << ",cues\n";
   }
@@ -321,9 +330,11 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
     if (i >= lead)
       track_us +=
           std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
-    if (network && options.fit && i >= lead && network->found() && raw[i].joints.flags[0] != tracking::JointFlag::lost) {
+    if (network && options.fit && i >= lead && network->found() &&
+        raw[i].joints.flags[0] != tracking::JointFlag::lost) {
       std::array<float, kJointCount> z;
-      for (int k = 0; k < kJointCount; ++k) z[static_cast<std::size_t>(k)] = truth3[i][static_cast<std::size_t>(k)].z();
+      for (int k = 0; k < kJointCount; ++k)
+        z[static_cast<std::size_t>(k)] = truth3[i][static_cast<std::size_t>(k)].z();
       options.fit->add(keypoints::joint_bases(network->landmarks()), truth2[i], &z);
     }
     if (i == 0 && options.init == InitMode::truth) {
@@ -332,7 +343,8 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
       if (tracker) tracker->calibrate(truth2[0]);
     }
     if (!options.snapshot_path.empty() && static_cast<int>(i) == options.snapshot_frame) {
-      auto s = network ? write_keypoint_snapshot(options.snapshot_path, bgr, *network, raw[i], body, &truth2[i])
+      auto s = network ? write_keypoint_snapshot(options.snapshot_path, bgr, *network, raw[i], body,
+                                                 &truth2[i])
                        : write_track_snapshot(options.snapshot_path, bgr, *tracker, raw[i]);
       if (!s) return Error{s.error()};
     }
@@ -342,7 +354,8 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
       err_raw[static_cast<std::size_t>(k)].push_back(
           (r.joints.joints[static_cast<std::size_t>(k)] - truth2[i][static_cast<std::size_t>(k)])
               .norm());
-      predicted_joint_frames += r.joints.flags[static_cast<std::size_t>(k)] != tracking::JointFlag::seen;
+      predicted_joint_frames +=
+          r.joints.flags[static_cast<std::size_t>(k)] != tracking::JointFlag::seen;
     }
     for (int c = 0; i >= lead && c < r.evidence.cue_count; ++c) {
       const OcclusionCue& cue = r.evidence.cues[static_cast<std::size_t>(c)];
@@ -369,9 +382,11 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
       trace << i;
       for (int p = 0; p < tracking::kPartCount; ++p) {
         const auto& ps = tracker->parts().part(static_cast<tracking::Part>(p));
-        trace << "," << "FPL"[static_cast<int>(ps.status)] << (ps.merged ? "m" : "");
+        trace << ","
+              << "FPL"[static_cast<int>(ps.status)] << (ps.merged ? "m" : "");
       }
-      for (int k = 0; k < joint_count(body); ++k) trace << "," << err_raw[static_cast<std::size_t>(k)].back();
+      for (int k = 0; k < joint_count(body); ++k)
+        trace << "," << err_raw[static_cast<std::size_t>(k)].back();
       trace << "," << r.evidence.cue_count << "\n";
     }
     if (smoother.push(r, smooth)) score_smoothed(smooth);
@@ -396,7 +411,8 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
     while (again.flush(pose)) add_pose(metrics2, pose);
     while (again_ev.flush(pose)) add_pose(metrics2_ev, pose);
   }
-  if (calibrating && frames <= lead) return Error{"the clip is too short to score after the calibration pose"};
+  if (calibrating && frames <= lead)
+    return Error{"the clip is too short to score after the calibration pose"};
   frames -= lead;  // the counts below are the clip's frames
 
   nlohmann::json j = error_json(err_smooth, body);
@@ -448,9 +464,11 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
         {"mean_error", mean(error)},
         {"p95_error", percentile(error, 0.95)}};
   }
-  j["found_fraction"] = static_cast<double>(found) / static_cast<double>(std::max<std::size_t>(frames, 1));
+  j["found_fraction"] =
+      static_cast<double>(found) / static_cast<double>(std::max<std::size_t>(frames, 1));
   j["not_seen_joint_share"] = static_cast<double>(predicted_joint_frames) /
-                              static_cast<double>(std::max<std::size_t>(frames, 1) * static_cast<std::size_t>(joint_count(body)));
+                              static_cast<double>(std::max<std::size_t>(frames, 1) *
+                                                  static_cast<std::size_t>(joint_count(body)));
   j["smoother_outliers"] = outliers;
   if (network) {
     const keypoints::KeypointTrackerStats& ks = network->stats();
@@ -464,26 +482,37 @@ Result<nlohmann::json> run_track_eval(std::string_view bvh_text, const tracking:
                       {"depth_weight", dc.scale_evidence_weight},
                       {"multiply_adds_landmarks", network->landmarker().network().multiply_adds()},
                       {"multiply_adds_detector", network->detector().network().multiply_adds()}};
-    j["smoother"] = {{"measurement_px", smo.measurement_px}, {"acceleration_px", smo.acceleration_px}};
+    j["smoother"] = {{"measurement_px", smo.measurement_px},
+                     {"acceleration_px", smo.acceleration_px}};
   } else {
     j["exposure_gain"] = tracker->exposure_gain();
     const tracking::JointModel& jm = tracker->joint_estimator().model();
-    j["joint_model"] = {{"head", {jm.head.h, jm.head.v}}, {"neck", {jm.neck.h, jm.neck.v}},
-                        {"shoulder_width", jm.shoulder_width}, {"shoulder_drop", jm.shoulder_drop},
-                        {"waist", {jm.waist.h, jm.waist.v}}, {"hip_width", jm.hip_width},
-                        {"hip_drop", jm.hip_drop}, {"elbow_along", jm.elbow_along},
-                        {"wrist_along", jm.wrist_along}, {"ankle", {jm.ankle.h, jm.ankle.v}}};
+    j["joint_model"] = {{"head", {jm.head.h, jm.head.v}},
+                        {"neck", {jm.neck.h, jm.neck.v}},
+                        {"shoulder_width", jm.shoulder_width},
+                        {"shoulder_drop", jm.shoulder_drop},
+                        {"waist", {jm.waist.h, jm.waist.v}},
+                        {"hip_width", jm.hip_width},
+                        {"hip_drop", jm.hip_drop},
+                        {"elbow_along", jm.elbow_along},
+                        {"wrist_along", jm.wrist_along},
+                        {"ankle", {jm.ankle.h, jm.ankle.v}}};
   }
   j["track_us_per_frame"] = track_us / static_cast<double>(std::max<std::size_t>(frames, 1));
-  j["cues"] = {{"count", cues},
-               {"per_frame", static_cast<double>(cues) / static_cast<double>(std::max<std::size_t>(frames, 1))},
-               {"accuracy", cues ? static_cast<double>(cues_right) / cues : std::nan("")},
-               {"confidence_weighted_accuracy", cue_conf > 0 ? cue_conf_right / cue_conf : std::nan("")}};
+  j["cues"] = {
+      {"count", cues},
+      {"per_frame",
+       static_cast<double>(cues) / static_cast<double>(std::max<std::size_t>(frames, 1))},
+      {"accuracy", cues ? static_cast<double>(cues_right) / cues : std::nan("")},
+      {"confidence_weighted_accuracy", cue_conf > 0 ? cue_conf_right / cue_conf : std::nan("")}};
   if (network)
     j["depth_cues"] = {{"count", depth_cues},
-                       {"sign_accuracy", depth_signed ? static_cast<double>(depth_right) / static_cast<double>(depth_signed) : std::nan("")},
+                       {"sign_accuracy", depth_signed ? static_cast<double>(depth_right) /
+                                                            static_cast<double>(depth_signed)
+                                                      : std::nan("")},
                        {"signed_count", depth_signed},
-                       {"rms_px", depth_cues ? std::sqrt(depth_sq / static_cast<double>(depth_cues)) : std::nan("")}};
+                       {"rms_px", depth_cues ? std::sqrt(depth_sq / static_cast<double>(depth_cues))
+                                             : std::nan("")}};
   const MetricsSummary m = metrics.summary();
   j["mpjpe_mm"] = m.mpjpe_mm;
   j["flip_accuracy"] = m.flip_accuracy;

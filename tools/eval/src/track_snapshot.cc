@@ -20,7 +20,8 @@ void draw_joints(cv::Mat& img, const tracking::TrackedFrame& frame, BodyKind bod
   }
   for (int k = 0; k < joint_count(body); ++k) {
     const bool seen = frame.joints.flags[static_cast<std::size_t>(k)] == tracking::JointFlag::seen;
-    cv::circle(img, pt(static_cast<Joint>(k)), 4, seen ? cv::Scalar(0, 0, 255) : cv::Scalar(0, 255, 255), cv::FILLED);
+    cv::circle(img, pt(static_cast<Joint>(k)), 4,
+               seen ? cv::Scalar(0, 0, 255) : cv::Scalar(0, 255, 255), cv::FILLED);
   }
 }
 
@@ -34,8 +35,10 @@ void draw_tracking(cv::Mat& img, const tracking::Tracker& tracker,
       const int cx = x / 2, cy = y / 2;
       if (cx >= m.width || cy >= m.height) continue;
       auto& px = img.at<cv::Vec3b>(y, x);
-      if (m.at(m.skin, cx, cy)) px = cv::Vec3b(80, 220, 255);
-      else if (m.at(m.gold, cx, cy)) px = cv::Vec3b(0, 160, 255);
+      if (m.at(m.skin, cx, cy))
+        px = cv::Vec3b(80, 220, 255);
+      else if (m.at(m.gold, cx, cy))
+        px = cv::Vec3b(0, 160, 255);
     }
   const cv::Scalar part_colour[tracking::kPartCount] = {{255, 255, 0}, {0, 255, 0}, {255, 0, 255},
                                                         {0, 128, 255}, {0, 255, 0}, {255, 0, 255}};
@@ -48,7 +51,8 @@ void draw_tracking(cv::Mat& img, const tracking::Tracker& tracker,
     const float angle = std::atan2(e.axis.y(), e.axis.x()) * 180.0f / 3.14159265f;
     const cv::Point2f c(e.centre.x(), e.centre.y());
     const int thickness = s.status == tracking::PartStatus::found ? 2 : 1;
-    cv::ellipse(img, cv::RotatedRect(c, cv::Size2f(2 * a, 2 * b), angle), part_colour[p], thickness);
+    cv::ellipse(img, cv::RotatedRect(c, cv::Size2f(2 * a, 2 * b), angle), part_colour[p],
+                thickness);
     const cv::Point2f d(e.axis.x() * a, e.axis.y() * a);
     cv::line(img, c - d, c + d, part_colour[p], 1);
   }
@@ -60,7 +64,8 @@ void draw_tracking(cv::Mat& img, const tracking::Tracker& tracker,
   }
 }
 
-Status write_snapshot(const std::string& path, const cv::Mat& bgr, const std::function<void(cv::Mat&)>& draw) {
+Status write_snapshot(const std::string& path, const cv::Mat& bgr,
+                      const std::function<void(cv::Mat&)>& draw) {
   cv::Mat img = bgr.clone();
   // Posterized (4 bits per channel) so that the sensor noise does not bloat the PNG.
   cv::bitwise_and(img, cv::Scalar(0xF0, 0xF0, 0xF0), img);

@@ -5,7 +5,6 @@
 #include <chrono>
 #include <vector>
 
-
 #include "mocap/core/flip_decoder.h"
 #include "mocap/core/tracking/tracker.h"
 #include "mocap/eval/alloc_counter.h"
@@ -13,7 +12,8 @@
 
 namespace mocap::eval {
 
-Result<nlohmann::json> run_tracking_bench(std::string_view bvh_text, const tracking::SkinModel& skin,
+Result<nlohmann::json> run_tracking_bench(std::string_view bvh_text,
+                                          const tracking::SkinModel& skin,
                                           const TrackingBenchOptions& options) {
   auto rendered = render_bench_frames(bvh_text, options.frames);
   if (!rendered) return Error{rendered.error()};
@@ -46,7 +46,8 @@ Result<nlohmann::json> run_tracking_bench(std::string_view bvh_text, const track
       tracking::CellClassifier cells(tc.width, tc.height, lut, tc.background);
       cells.learn_background(bench_view(background, false));
       tracking::CellMasks masks = tracking::make_cell_masks(tc.width, tc.height);
-      tracking::BlobLabeller skin_blobs(tc.max_runs, tc.max_blobs), gold_blobs(tc.max_runs, tc.max_blobs);
+      tracking::BlobLabeller skin_blobs(tc.max_runs, tc.max_blobs),
+          gold_blobs(tc.max_runs, tc.max_blobs);
       tracking::PartOptions po = tc.parts;
       po.body = tc.body;
       tracking::PartTracker parts(po);
@@ -61,7 +62,8 @@ Result<nlohmann::json> run_tracking_bench(std::string_view bvh_text, const track
         skin_blobs.label(masks.skin.data(), masks.width, masks.height, po.min_blob_cells);
         gold_blobs.label(masks.gold.data(), masks.width, masks.height, po.min_blob_cells);
         const auto t2 = BenchClock::now();
-        parts.update(skin_blobs, gold_blobs, joints.has_torso() ? &joints.torso_quad() : nullptr, evidence);
+        parts.update(skin_blobs, gold_blobs, joints.has_torso() ? &joints.torso_quad() : nullptr,
+                     evidence);
         joints.estimate(parts, bj);
         const auto t3 = BenchClock::now();
         a += t1 - t0, b += t2 - t1, c += t3 - t2;
@@ -85,7 +87,10 @@ Result<nlohmann::json> run_tracking_bench(std::string_view bvh_text, const track
       dc.noise_px = 2.0f;
       tracking::Tracker& tracker = **t;
       const PipelineTiming p = time_pipeline(
-          *rendered, [&](const tracking::ImageView& v, tracking::TrackedFrame& raw) { return tracker.track(v, raw); },
+          *rendered,
+          [&](const tracking::ImageView& v, tracking::TrackedFrame& raw) {
+            return tracker.track(v, raw);
+          },
           smo, dc, {}, /*evidence=*/false);
       best_pipe = std::min(best_pipe, p.us_per_frame);
       best_smooth = std::min(best_smooth, p.smoothing_us_per_frame);
@@ -97,11 +102,12 @@ Result<nlohmann::json> run_tracking_bench(std::string_view bvh_text, const track
   j["tracking_frames"] = bgr.size();
   j["tracking_us_per_frame"] = best_bgr;
   j["tracking_i420_us_per_frame"] = best_yuv;
-  j["tracking_stage_us_per_frame"] = {{"cell_masks", stage_masks}, {"blobs", stage_blobs},
-                                      {"parts_and_joints", stage_rest}};
+  j["tracking_stage_us_per_frame"] = {
+      {"cell_masks", stage_masks}, {"blobs", stage_blobs}, {"parts_and_joints", stage_rest}};
   j["smoothing_us_per_frame"] = best_smooth;
   j["skin_pipeline_us_per_frame"] = best_pipe;
-  j["tracking_allocations_per_frame"] = counted ? static_cast<double>(allocations) / static_cast<double>(counted) : 0.0;
+  j["tracking_allocations_per_frame"] =
+      counted ? static_cast<double>(allocations) / static_cast<double>(counted) : 0.0;
   return j;
 }
 

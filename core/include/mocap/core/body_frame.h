@@ -35,7 +35,8 @@ inline constexpr float kMinCarry = 0.05f;
 // `limb` (a swing: a hanging limb's frame is f itself): the coordinates in f of R^T v, with
 // R^T v = v - w x v + w x (w x v) / (1 + c), w = down x limb_hat, c = down . limb_hat (Rodrigues
 // without trigonometry). `carry` (optional) receives 1 + c in [0, 2]: how far the limb is from the
-// singular direction. False if `limb` or `v` is zero or the limb is within kMinCarry of straight up.
+// singular direction. False if `limb` or `v` is zero or the limb is within kMinCarry of straight
+// up.
 bool carried(const BodyFrame& f, const Eigen::Vector3f& limb, const Eigen::Vector3f& v,
              Eigen::Vector3f& out, float* carry = nullptr);
 

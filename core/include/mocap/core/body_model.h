@@ -50,20 +50,20 @@ struct Link {
 // parent link; bit i of a flip mask is link i. The upper body uses links 0..7.
 inline constexpr int kMaxLinks = 14;
 inline constexpr std::array<Link, kMaxLinks> kLinks{{
-    {Joint::neck, Joint::head, Branch::head},                      // 0
-    {Joint::neck, Joint::left_shoulder, Branch::left_arm},         // 1
-    {Joint::left_shoulder, Joint::left_elbow, Branch::left_arm},   // 2
-    {Joint::left_elbow, Joint::left_wrist, Branch::left_arm},      // 3
-    {Joint::neck, Joint::right_shoulder, Branch::right_arm},       // 4
-    {Joint::right_shoulder, Joint::right_elbow, Branch::right_arm},// 5
-    {Joint::right_elbow, Joint::right_wrist, Branch::right_arm},   // 6
-    {Joint::neck, Joint::waist, Branch::torso},                    // 7
-    {Joint::waist, Joint::left_hip, Branch::torso},                // 8
-    {Joint::waist, Joint::right_hip, Branch::torso},               // 9
-    {Joint::left_hip, Joint::left_knee, Branch::torso},            // 10
-    {Joint::right_hip, Joint::right_knee, Branch::torso},          // 11
-    {Joint::left_knee, Joint::left_ankle, Branch::torso},          // 12
-    {Joint::right_knee, Joint::right_ankle, Branch::torso},        // 13
+    {Joint::neck, Joint::head, Branch::head},                        // 0
+    {Joint::neck, Joint::left_shoulder, Branch::left_arm},           // 1
+    {Joint::left_shoulder, Joint::left_elbow, Branch::left_arm},     // 2
+    {Joint::left_elbow, Joint::left_wrist, Branch::left_arm},        // 3
+    {Joint::neck, Joint::right_shoulder, Branch::right_arm},         // 4
+    {Joint::right_shoulder, Joint::right_elbow, Branch::right_arm},  // 5
+    {Joint::right_elbow, Joint::right_wrist, Branch::right_arm},     // 6
+    {Joint::neck, Joint::waist, Branch::torso},                      // 7
+    {Joint::waist, Joint::left_hip, Branch::torso},                  // 8
+    {Joint::waist, Joint::right_hip, Branch::torso},                 // 9
+    {Joint::left_hip, Joint::left_knee, Branch::torso},              // 10
+    {Joint::right_hip, Joint::right_knee, Branch::torso},            // 11
+    {Joint::left_knee, Joint::left_ankle, Branch::torso},            // 12
+    {Joint::right_knee, Joint::right_ankle, Branch::torso},          // 13
 }};
 
 // Named link indices, for code that needs one link in particular.

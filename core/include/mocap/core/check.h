@@ -6,7 +6,7 @@ namespace mocap {
                                int line);
 }  // namespace mocap
 
-#define MOCAP_CHECK(condition, message)                                     \
-  do {                                                                      \
+#define MOCAP_CHECK(condition, message)                                               \
+  do {                                                                                \
     if (!(condition)) ::mocap::check_failed(#condition, message, __FILE__, __LINE__); \
   } while (false)

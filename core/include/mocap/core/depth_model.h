@@ -26,7 +26,7 @@
 namespace mocap {
 
 struct DepthModelParams {
-  float noise_px = 1.0f;  // 2D joint noise, std. dev. per coordinate, px
+  float noise_px = 1.0f;    // 2D joint noise, std. dev. per coordinate, px
   float dt = 1.0f / 30.0f;  // s per frame
   // Typical angular acceleration of a link, rad/s^2: its depth offset accelerates by about
   // L times this. 45 rad/s^2 makes a forearm (58 px of a 400 px body) about 2.9 px/frame^2 at
@@ -37,8 +37,8 @@ struct DepthModelParams {
 
 // One link in one frame, as the smoother sees it.
 struct LinkDepthObservation {
-  float seen_px = 0;    // 2D length l
-  float length_px = 0;  // 3D length L (the decoder's estimate)
+  float seen_px = 0;     // 2D length l
+  float length_px = 0;   // 3D length L (the decoder's estimate)
   std::int8_t sign = 0;  // +1 / -1 where the decoder chose a sign, 0 where it did not
 };
 
@@ -59,8 +59,7 @@ class DepthSmoother {
   // Frame t is final: obs[f * links + l] is link l in frame t + f, f < frames (frames <=
   // window; the frames after t that have arrived). Writes every link's depth in frame t and
   // carries its filtered state into frame t + 1's smoothing.
-  void finalize(std::span<const LinkDepthObservation> obs, int frames,
-                std::span<LinkDepth> out);
+  void finalize(std::span<const LinkDepthObservation> obs, int frames, std::span<LinkDepth> out);
 
   int links() const { return links_; }
   int window() const { return window_; }

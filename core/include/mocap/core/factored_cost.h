@@ -59,7 +59,8 @@ void FactoredTables::fill(const FrameGeometry& g, PartValue value) {
     for (int s = 0; s < 1 << n; ++s) {
       FlipMask mask = 0;
       for (int i = 0; i < n; ++i)
-        if (s >> i & 1) mask = static_cast<FlipMask>(mask | 1U << links[static_cast<std::size_t>(i)]);
+        if (s >> i & 1)
+          mask = static_cast<FlipMask>(mask | 1U << links[static_cast<std::size_t>(i)]);
       table_[static_cast<std::size_t>(p)][static_cast<std::size_t>(s)] =
           value(p, pose_from_mask(g, mask, body_));
     }

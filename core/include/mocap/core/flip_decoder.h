@@ -63,8 +63,8 @@ struct DecoderConfig {
   // the ten core clips in every condition. depth_change is 2-5x cheaper.
   CostKind cost = CostKind::velocity;
   DecoderKind decoder = DecoderKind::fast;
-  int lag = 10;         // frames; a frame's pose is final `lag` frames after it arrives
-  float fps = 30.0f;    // camera rate; dt = 1 / fps
+  int lag = 10;           // frames; a frame's pose is final `lag` frames after it arrives
+  float fps = 30.0f;      // camera rate; dt = 1 / fps
   float noise_px = 1.0f;  // expected 2D joint noise (std. dev. per coordinate), pixels
   GeometryOptions geometry{};
   bool joint_limits = true;
@@ -138,10 +138,10 @@ class UnaryCost {
 
 // One frame's final pose.
 struct PoseEstimate {
-  std::int64_t frame = 0;     // index of the frame (0 = the first pushed)
-  FlipMask mask = 0;          // the chosen signs (see FrameGeometry)
-  Joints3 joints{};           // camera frame, px, neck at (u, -v, 0)
-  FrameGeometry geometry{};   // what the decoder saw in this frame (for baselines and reports)
+  std::int64_t frame = 0;    // index of the frame (0 = the first pushed)
+  FlipMask mask = 0;         // the chosen signs (see FrameGeometry)
+  Joints3 joints{};          // camera frame, px, neck at (u, -v, 0)
+  FrameGeometry geometry{};  // what the decoder saw in this frame (for baselines and reports)
   // Links whose sign could differ from the previous frame's (flips the gating allowed, links
   // entering the image plane, and with re-acquisition every link two-state in both frames); all
   // others kept their sign from frame - 1.
@@ -162,11 +162,11 @@ struct PoseEstimate {
 
 struct DecoderStats {
   std::int64_t frames = 0;
-  std::int64_t nodes = 0;            // layer nodes created, summed over frames
-  std::int64_t transitions = 0;      // transitions scored, summed over frames
-  std::int64_t overflow_frames = 0;  // frames whose layer hit max_layer_nodes (best kept)
+  std::int64_t nodes = 0;               // layer nodes created, summed over frames
+  std::int64_t transitions = 0;         // transitions scored, summed over frames
+  std::int64_t overflow_frames = 0;     // frames whose layer hit max_layer_nodes (best kept)
   std::int64_t capped_flip_frames = 0;  // transitions limited by max_flips_per_transition
-  std::int64_t relaxed_frames = 0;     // no feasible candidate: constraints were relaxed
+  std::int64_t relaxed_frames = 0;      // no feasible candidate: constraints were relaxed
 };
 
 class FlipDecoder {

@@ -16,9 +16,9 @@ struct LinkLengths {
 };
 
 struct FrameGeometry {
-  Eigen::Vector2f neck_px{0, 0};                 // the root, in image pixels
-  float height_px = 0;  // body height implied by the link lengths (anthropometry), px
-  std::array<Eigen::Vector2f, kMaxLinks> d2{};   // child - parent in the camera frame (x, y), px
+  Eigen::Vector2f neck_px{0, 0};  // the root, in image pixels
+  float height_px = 0;            // body height implied by the link lengths (anthropometry), px
+  std::array<Eigen::Vector2f, kMaxLinks> d2{};  // child - parent in the camera frame (x, y), px
   // |depth offset| the decoder works with: sqrt(L^2 - l^2), or 0 for one-state links.
   std::array<float, kMaxLinks> dz{};
   // |depth offset| as seen, for every link: sqrt(L^2 - l^2), 0 only if l >= L (the clamp).

@@ -1,6 +1,6 @@
-// Scene synthesis (the evaluation protocol, also what the simulated camera films): turns motion capture (model joints in clip units, Y up) into
-// what the box would see, an orthographic camera's image joints with noise, plus the true 3D
-// joints in the same camera frame.
+// Scene synthesis (the evaluation protocol, also what the simulated camera films): turns motion
+// capture (model joints in clip units, Y up) into what the box would see, an orthographic camera's
+// image joints with noise, plus the true 3D joints in the same camera frame.
 #pragma once
 
 #include <cstdint>
@@ -46,8 +46,8 @@ struct Scene {
   // With a pinhole camera: its distance from the z = 0 plane, px; a joint at depth z is seen
   // D / (D - z) times as far from the image centre. 0: orthographic.
   double camera_distance_px = 0;
-  int source_frames = 0;        // frames in the clip
-  double source_fps = 0;        // 1 / the clip's frame time
+  int source_frames = 0;  // frames in the clip
+  double source_fps = 0;  // 1 / the clip's frame time
 };
 
 // Builds the scene of a clip, following the evaluation protocol:

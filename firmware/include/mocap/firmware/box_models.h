@@ -38,6 +38,7 @@ std::string models_dir(const BoxConfig& config);
 
 // Errors name the file and what is wrong with it (missing, truncated, corrupt). Without
 // `with_tracker`, the priors only (a second pass over a take's recorded 2D joints).
-Result<std::unique_ptr<BoxModels>> load_box_models(const BoxConfig& config, bool with_tracker = true);
+Result<std::unique_ptr<BoxModels>> load_box_models(const BoxConfig& config,
+                                                   bool with_tracker = true);
 
 }  // namespace mocap::firmware

@@ -13,7 +13,7 @@ namespace mocap::firmware {
 
 struct Calibration {
   bool calibrated = false;
-  LinkLengths lengths{};   // px
+  LinkLengths lengths{};  // px
   // The first held frame: camera frame, px, z = 0, links at `lengths`; gives the scale (zeros
   // until calibrated; `{}` would leave Eigen's vectors unset).
   Joints3 initial_pose = [] {

@@ -23,7 +23,7 @@ struct CameraConfig {
   int fps = 30;  // 30 or 60
   int buffers = 6;
   bool rotate_180 = false;
-  double stall_timeout_s = 0.5;  // no frame for this long: the camera is stalled (FAULT blinks)
+  double stall_timeout_s = 0.5;   // no frame for this long: the camera is stalled (FAULT blinks)
   double retry_interval_s = 2.0;  // after a camera loss, reopen it this often (0: never)
 };
 

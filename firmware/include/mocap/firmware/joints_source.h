@@ -24,7 +24,7 @@ struct TrackedFrame {
   // The face blob's size when seen whole (tracking::TrackedFrame), NaN otherwise or on a source
   // that does not measure it: the upper body's scale (core BodyScale).
   float face_size = std::numeric_limits<float>::quiet_NaN();
-  bool found = false;                           // a dancer is in view
+  bool found = false;  // a dancer is in view
 };
 
 class JointsSource {

@@ -15,6 +15,7 @@ namespace mocap::firmware {
 // Hands the network graphs over to the source (models.detector and .landmarks are emptied). A
 // skin tracker still needs its background (SkinJointsSource::learn_background), or learns it
 // from the first frame.
-Result<std::unique_ptr<JointsSource>> make_joints_source(const BoxConfig& config, BoxModels& models);
+Result<std::unique_ptr<JointsSource>> make_joints_source(const BoxConfig& config,
+                                                         BoxModels& models);
 
 }  // namespace mocap::firmware

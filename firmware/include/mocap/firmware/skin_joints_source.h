@@ -17,7 +17,7 @@ class SkinJointsSource final : public SmoothedJointsSource {
  public:
   // Errors: a frame size the tracker refuses.
   static Result<std::unique_ptr<SkinJointsSource>> create(const BoxConfig& config,
-                                                             const tracking::SkinModel& skin);
+                                                          const tracking::SkinModel& skin);
 
   Status learn_background(const platform::FrameView& empty_hall);
   const char* name() const override { return "skin"; }

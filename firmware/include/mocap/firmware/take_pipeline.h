@@ -104,7 +104,7 @@ class TakePipeline {
   DecoderConfig decoder_config_;
   std::unique_ptr<FlipDecoder> decoder_;
   int window_capacity_;
-  std::vector<Joints2> window_;  // the calibration window's 2D joints
+  std::vector<Joints2> window_;      // the calibration window's 2D joints
   std::vector<float> window_faces_;  // and face sizes
   int window_size_ = 0;
   bool decided_ = false;

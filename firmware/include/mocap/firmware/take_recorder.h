@@ -37,8 +37,8 @@ PipelineOptions pipeline_options(const BoxConfig& config,
 class TakeRecorder {
  public:
   // Allocates the pipeline and the frame ring. `source_delay`: the joints source's delay().
-  TakeRecorder(const BoxConfig& config, std::vector<const UnaryCost*> unary_costs,
-               int source_delay, TakeWriter& writer);
+  TakeRecorder(const BoxConfig& config, std::vector<const UnaryCost*> unary_costs, int source_delay,
+               TakeWriter& writer);
   ~TakeRecorder();
 
   // Starts a take in `dir` (the writer creates it). Allocates (once per take).

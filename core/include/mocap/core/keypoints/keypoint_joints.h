@@ -71,7 +71,8 @@ void depth_cues(const JointBases& bases, const KeypointJointModel& model, BodyKi
 // joints, and the true depth of each joint, decoder px, + toward the camera), then solve.
 class KeypointJointFit {
  public:
-  void add(const JointBases& bases, const Joints2& truth, const std::array<float, kJointCount>* truth_z);
+  void add(const JointBases& bases, const Joints2& truth,
+           const std::array<float, kJointCount>* truth_z);
   // Adds another fit's frames (fits of clips run apart).
   void merge(const KeypointJointFit& other);
   // The fitted model: the offsets of the joints in `joints` (bit i: joint i; by default those
@@ -79,7 +80,8 @@ class KeypointJointFit {
   // Depth needs truth_z frames.
   static constexpr std::uint32_t kDerivedJoints =
       1U << index(Joint::head) | 1U << index(Joint::neck) | 1U << index(Joint::waist);
-  KeypointJointModel solve(const KeypointJointModel& start, std::uint32_t joints = kDerivedJoints) const;
+  KeypointJointModel solve(const KeypointJointModel& start,
+                           std::uint32_t joints = kDerivedJoints) const;
   long long frames() const { return frames_; }
   // Root-mean-square 2D error (px) over the added joints, with no offsets and with `model`'s.
   double rms_px(const KeypointJointModel& model) const;

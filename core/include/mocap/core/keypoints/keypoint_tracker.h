@@ -32,8 +32,8 @@ namespace mocap::keypoints {
 struct KeypointTrackerConfig {
   int width = 640, height = 480;  // frames of another size are refused
   BodyKind body = BodyKind::full;
-  int threads = 1;                // the engine's worker threads (1: the caller's only)
-  int interval = 1;               // run the network every this many frames
+  int threads = 1;                 // the engine's worker threads (1: the caller's only)
+  int interval = 1;                // run the network every this many frames
   int lost_detector_interval = 3;  // while the dancer is lost, look for her this often (frames)
   float presence_threshold = 0.5f;
   // A joint is flagged seen at or above this visibility, predicted below it.
@@ -44,15 +44,15 @@ struct KeypointTrackerConfig {
   // the same information on these clips (the same residual), but on the image's scale.
   bool world_depth = true;
   KeypointJointModel joints{};  // joints.depth must match world_depth (create() checks nothing)
-  DetectorOptions detector{};  // its threads are `threads`
+  DetectorOptions detector{};   // its threads are `threads`
 };
 
 struct KeypointTrackerStats {
   std::int64_t frames = 0;
   std::int64_t network_frames = 0;  // frames the landmark network ran on
   std::int64_t detector_runs = 0;
-  std::int64_t lost_frames = 0;     // frames without the dancer
-  std::int64_t people_seen_max = 0; // the most people the detector found at once
+  std::int64_t lost_frames = 0;      // frames without the dancer
+  std::int64_t people_seen_max = 0;  // the most people the detector found at once
 };
 
 class KeypointTracker {
@@ -87,7 +87,7 @@ class KeypointTracker {
   std::unique_ptr<PoseLandmarker> landmarker_;
   Detections detections_;
   PoseLandmarks landmarks_;
-  Region region_;           // where to look in the next frame (invalid: run the detector)
+  Region region_;                    // where to look in the next frame (invalid: run the detector)
   Eigen::Vector2f last_seen_{0, 0};  // the dancer's hips when last found
   bool seen_once_ = false;
   bool found_ = false;

@@ -19,8 +19,8 @@
 namespace mocap::keypoints {
 
 struct PersonDetection {
-  float score = 0;                    // in [0, 1]
-  Eigen::Vector2f box_min{0, 0};      // the face's box, image px
+  float score = 0;                // in [0, 1]
+  Eigen::Vector2f box_min{0, 0};  // the face's box, image px
   Eigen::Vector2f box_max{0, 0};
   // The alignment points, image px: the hips' midpoint, a point that sets the full body's size
   // and rotation, the shoulders' midpoint, and the upper body's size point.
@@ -38,8 +38,8 @@ struct Detections {
 
 struct DetectorOptions {
   int threads = 1;
-  float min_score = 0.5f;       // a person at or above this score counts
-  float overlap = 0.3f;         // boxes overlapping more (IoU) are the same person
+  float min_score = 0.5f;  // a person at or above this score counts
+  float overlap = 0.3f;    // boxes overlapping more (IoU) are the same person
 };
 
 class PoseDetector {

@@ -64,8 +64,9 @@ class PoseLandmarker {
  public:
   // Errors: the graph is not a BlazePose landmark network (input 256 x 256 x 3; outputs [1, 195]
   // and [1, 1], [1, 64, 64, 39] for the refinement, [1, 117] for world depths), or the engine
-// refuses it.
-  static Result<std::unique_ptr<PoseLandmarker>> create(Graph graph, const LandmarkerOptions& options);
+  // refuses it.
+  static Result<std::unique_ptr<PoseLandmarker>> create(Graph graph,
+                                                        const LandmarkerOptions& options);
 
   Status run(const tracking::ImageView& image, const Region& region, PoseLandmarks& out);
   const Network& network() const { return *network_; }

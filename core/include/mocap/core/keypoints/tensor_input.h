@@ -13,7 +13,7 @@ struct ValueRange {
 };
 
 // `out` holds n * n * 3 floats. The view must be valid (tracking::check_view).
-void region_to_tensor(const tracking::ImageView& image, const Region& region, int n, ValueRange range,
-                      float* out);
+void region_to_tensor(const tracking::ImageView& image, const Region& region, int n,
+                      ValueRange range, float* out);
 
 }  // namespace mocap::keypoints

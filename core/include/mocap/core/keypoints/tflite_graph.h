@@ -38,8 +38,8 @@ struct OpOptions {
   int dilation_w = 1, dilation_h = 1;
   int filter_w = 1, filter_h = 1;  // pooling window
   int depth_multiplier = 1;
-  int block_size = 1;  // depth_to_space
-  int axis = 0;        // concatenation (non-negative)
+  int block_size = 1;                                      // depth_to_space
+  int axis = 0;                                            // concatenation (non-negative)
   bool align_corners = false, half_pixel_centers = false;  // resize_bilinear
   Activation activation = Activation::none;
 };

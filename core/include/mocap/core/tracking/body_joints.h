@@ -32,18 +32,18 @@ struct BodyOffset {
 // "joint_model"). The body's proportions are the renderer's (ANSUR II / Winter shares), so they
 // hold for a dancer of ordinary build; a real box calibrates on the dancer (--init truth).
 struct JointModel {
-  BodyOffset head{0.0f, -0.28f};      // from the face centre (the head joint is the top of the head)
-  BodyOffset neck{0.0f, -0.59f};      // from the belt centre
-  float shoulder_width = 2.3f;        // shoulder |h| = this x the belt's half length (paper: 1)
-  float shoulder_drop = -0.07f;       // shoulder v below the neck, units
-  BodyOffset waist{0.0f, -0.01f};     // from the belt centre
-  float hip_width = 1.1f;             // hip |h| = this x the belt's half length
-  float hip_drop = 0.22f;             // hip v below the belt, units
+  BodyOffset head{0.0f, -0.28f};   // from the face centre (the head joint is the top of the head)
+  BodyOffset neck{0.0f, -0.59f};   // from the belt centre
+  float shoulder_width = 2.3f;     // shoulder |h| = this x the belt's half length (paper: 1)
+  float shoulder_drop = -0.07f;    // shoulder v below the neck, units
+  BodyOffset waist{0.0f, -0.01f};  // from the belt centre
+  float hip_width = 1.1f;          // hip |h| = this x the belt's half length
+  float hip_drop = 0.22f;          // hip v below the belt, units
   // Along a forearm blob's axis from its centre, in half lengths (sqrt(3 major)): the elbow at
   // -elbow_along (the end nearer the shoulder), the wrist at +wrist_along.
   float elbow_along = 1.13f;
   float wrist_along = -0.02f;
-  BodyOffset ankle{0.0f, -0.09f};     // from the foot centre
+  BodyOffset ankle{0.0f, -0.09f};  // from the foot centre
 };
 
 struct BodyJoints {

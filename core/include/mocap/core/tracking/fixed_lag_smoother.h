@@ -48,7 +48,7 @@ class FixedLagSmoother {
 
  private:
   struct AxisState {
-    Eigen::Vector2f x{0, 0};        // position, velocity
+    Eigen::Vector2f x{0, 0};  // position, velocity
     Eigen::Matrix2f P = Eigen::Matrix2f::Identity();
   };
   struct Slot {
@@ -58,7 +58,9 @@ class FixedLagSmoother {
     int outliers = 0;
   };
   void smooth_oldest(TrackedFrame& out);
-  Slot& slot(std::int64_t i) { return ring_[static_cast<std::size_t>(i % static_cast<std::int64_t>(ring_.size()))]; }
+  Slot& slot(std::int64_t i) {
+    return ring_[static_cast<std::size_t>(i % static_cast<std::int64_t>(ring_.size()))];
+  }
 
   SmootherOptions options_;
   std::vector<Slot> ring_;

@@ -31,25 +31,25 @@ enum class PartStatus : std::uint8_t {
 
 struct PartState {
   PartStatus status = PartStatus::lost;
-  Ellipse ellipse;               // last seen or predicted, px
-  Eigen::Vector2f velocity{0, 0};  // px per frame
-  float area_ref = 0;            // usual visible area when seen whole, px
+  Ellipse ellipse;                                    // last seen or predicted, px
+  Eigen::Vector2f velocity{0, 0};                     // px per frame
+  float area_ref = 0;                                 // usual visible area when seen whole, px
   Eigen::Matrix2f cov_ref = Eigen::Matrix2f::Zero();  // usual shape when seen whole, px^2
-  float area_seen = 0;           // this frame, px (0 if not seen)
-  int missing = 0;               // frames since last seen
-  float confidence = 0;          // [0, 1]
-  bool merged = false;           // this frame's cells were split from a shared blob
+  float area_seen = 0;                                // this frame, px (0 if not seen)
+  int missing = 0;                                    // frames since last seen
+  float confidence = 0;                               // [0, 1]
+  bool merged = false;  // this frame's cells were split from a shared blob
 };
 
 struct PartOptions {
   BodyKind body = BodyKind::upper;
-  int min_blob_cells = 12;       // smaller blobs are noise (a cell is 2x2 px)
-  float motion_px = 14.0f;       // allowance beyond the predicted ellipse when matching
-  float gate = 3.0f;             // match gate, Mahalanobis
-  float max_speed_px = 30.0f;    // a part's velocity is capped at this, px per frame
-  int max_predicted_frames = 12; // then a hand or foot is lost
+  int min_blob_cells = 12;             // smaller blobs are noise (a cell is 2x2 px)
+  float motion_px = 14.0f;             // allowance beyond the predicted ellipse when matching
+  float gate = 3.0f;                   // match gate, Mahalanobis
+  float max_speed_px = 30.0f;          // a part's velocity is capped at this, px per frame
+  int max_predicted_frames = 12;       // then a hand or foot is lost
   int max_predicted_body_frames = 90;  // the face and belt rarely vanish for long: hold them
-  float head_max_aspect = 3.5f;  // major/minor spread ratio of a face when found anew
+  float head_max_aspect = 3.5f;        // major/minor spread ratio of a face when found anew
   // A part is found anew from a blob of at least 3 x min_blob_cells cells at once, or from a
   // smaller one (above the noise floor) that has stayed in place for this many frames in a row:
   // small parts (feet) straddle the size limit, and a colour shift of a grey level or two moves
@@ -88,7 +88,7 @@ class PartTracker {
   std::array<bool, kPartCount> has_seen_{};
   std::array<std::int8_t, kPartCount> merged_with_{};
   std::array<std::int16_t, kPartCount> split_blob_{};  // the shared blob a merged part came from
-  float torso_ref_ = 0;  // usual face-to-belt distance, px
+  float torso_ref_ = 0;                                // usual face-to-belt distance, px
   // Unclaimed blobs of the last frame and for how many frames each has been in place. Bounded on
   // purpose: blobs come largest first, so only the smallest (noise) go unremembered.
   struct Unclaimed {

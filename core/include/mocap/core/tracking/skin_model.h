@@ -62,7 +62,9 @@ class SkinModel {
   void set_note(std::string note) { note_ = std::move(note); }
 
  private:
-  static int cell(Ycc c) { return ((c.y >> 5) * kChromaBins + (c.cb >> 3)) * kChromaBins + (c.cr >> 3); }
+  static int cell(Ycc c) {
+    return ((c.y >> 5) * kChromaBins + (c.cb >> 3)) * kChromaBins + (c.cr >> 3);
+  }
 
   std::array<std::uint8_t, kCells> table_{};
   float threshold_ = 1.0f;

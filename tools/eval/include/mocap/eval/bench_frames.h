@@ -19,7 +19,7 @@ namespace mocap::eval {
 
 struct BenchFrames {
   cv::Mat background, background_yuv;  // the empty hall
-  std::vector<cv::Mat> bgr, yuv;        // the clip's first frames
+  std::vector<cv::Mat> bgr, yuv;       // the clip's first frames
   double fps = 30;
 };
 
@@ -30,7 +30,9 @@ Result<BenchFrames> render_bench_frames(std::string_view bvh_text, int frames);
 tracking::ImageView bench_view(const cv::Mat& m, bool i420);
 
 using BenchClock = std::chrono::steady_clock;
-inline double microseconds(BenchClock::duration d) { return std::chrono::duration<double, std::micro>(d).count(); }
+inline double microseconds(BenchClock::duration d) {
+  return std::chrono::duration<double, std::micro>(d).count();
+}
 
 // The box's per-frame work on the BGR frames: `track`, the smoother, a full-body decoder (with
 // the frames' depth evidence if `evidence`), timed per frame; heap allocations are counted on
@@ -41,7 +43,8 @@ struct PipelineTiming {
 };
 using TrackFn = std::function<Status(const tracking::ImageView&, tracking::TrackedFrame&)>;
 PipelineTiming time_pipeline(const BenchFrames& frames, const TrackFn& track,
-                             const tracking::SmootherOptions& smoother, const DecoderConfig& decoder,
+                             const tracking::SmootherOptions& smoother,
+                             const DecoderConfig& decoder,
                              const std::vector<const UnaryCost*>& unary_costs, bool evidence);
 
 }  // namespace mocap::eval

@@ -16,8 +16,8 @@ struct BenchOptions {
   CostKind cost = CostKind::velocity;
   int lag = 10;
   double noise_px = 1;
-  int repeats = 3;             // each timing is the best of this many runs (noisy machines)
-  int exhaustive_frames = 300;  // the exhaustive decoder is timed on the clip's first frames
+  int repeats = 3;               // each timing is the best of this many runs (noisy machines)
+  int exhaustive_frames = 300;   // the exhaustive decoder is timed on the clip's first frames
   bool continuous_depth = true;  // the depth smoother on (the default decoder)
   bool evidence = true;          // simulated occlusion cues pushed with every frame
   bool scale_evidence = false;   // and simulated scale cues (evidence_sim.h, its defaults)

@@ -13,11 +13,11 @@
 namespace mocap::eval {
 
 struct DancerLook {
-  cv::Scalar skin{120, 150, 205};     // BGR
-  cv::Scalar costume{40, 30, 150};    // deep red silk
-  cv::Scalar gold{30, 170, 220};      // golden belt
-  float scale = 1.0f;                 // part sizes relative to a 400 px tall dancer
-  float noise = 2.0f;                 // Gaussian pixel noise, levels
+  cv::Scalar skin{120, 150, 205};   // BGR
+  cv::Scalar costume{40, 30, 150};  // deep red silk
+  cv::Scalar gold{30, 170, 220};    // golden belt
+  float scale = 1.0f;               // part sizes relative to a 400 px tall dancer
+  float noise = 2.0f;               // Gaussian pixel noise, levels
   std::uint64_t seed = 1;
 };
 

@@ -29,7 +29,7 @@ std::optional<InitMode> init_from_name(std::string_view name);
 enum class EvidenceMode { none, occlusion };
 
 struct EvalOptions {
-  std::string clip_name;  // reported only
+  std::string clip_name;                                 // reported only
   std::vector<std::pair<std::string, std::string>> map;  // model joint -> BVH joint overrides
   SceneOptions scene{};
   DecoderConfig decoder{};

@@ -24,10 +24,11 @@ struct KeypointsBenchOptions {
 };
 
 // Keys: keypoints_us_per_frame, landmark_network_us_per_run, detector_us_per_run,
-// keypoints_i420_us_per_frame, crop_us_per_frame, crop_i420_us_per_frame, smoothing_us_per_frame, pipeline_us_per_frame,
-// keypoints_allocations_per_frame, multiply_adds_per_frame, detector_multiply_adds,
-// engine_gflops, keypoints_threads, keypoints_model.
-Result<nlohmann::json> run_keypoints_bench(std::string_view bvh_text, const NetworkTracking& network,
+// keypoints_i420_us_per_frame, crop_us_per_frame, crop_i420_us_per_frame, smoothing_us_per_frame,
+// pipeline_us_per_frame, keypoints_allocations_per_frame, multiply_adds_per_frame,
+// detector_multiply_adds, engine_gflops, keypoints_threads, keypoints_model.
+Result<nlohmann::json> run_keypoints_bench(std::string_view bvh_text,
+                                           const NetworkTracking& network,
                                            const KeypointsBenchOptions& options);
 
 }  // namespace mocap::eval

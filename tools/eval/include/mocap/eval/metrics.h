@@ -33,8 +33,8 @@ struct LinkFlipStats {
 
 struct MetricsSummary {
   int frames = 0;
-  double flip_accuracy = 0;                         // over all counted link-frames; NaN if none
-  int flip_link_frames = 0;                         // link-frames counted
+  double flip_accuracy = 0;  // over all counted link-frames; NaN if none
+  int flip_link_frames = 0;  // link-frames counted
   // Counted link-frames whose estimate has no depth offset at all (a 2D projection at least as
   // long as the link: the clamp of paper §4.1), which count as wrong in flip_accuracy, and the
   // accuracy over the others: how well the signs that were decided were decided.

@@ -20,6 +20,7 @@ Result<tracking::SkinModel> load_skin_model(const std::string& path);
 
 // {"precision", "recall", "f1", "samples", "skin_samples"} of the model as the tracker applies
 // it (through the RGB lookup table).
-nlohmann::json score_skin(const tracking::SkinModel& model, const std::vector<tracking::SkinSample>& samples);
+nlohmann::json score_skin(const tracking::SkinModel& model,
+                          const std::vector<tracking::SkinSample>& samples);
 
 }  // namespace mocap::eval

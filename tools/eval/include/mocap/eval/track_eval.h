@@ -39,17 +39,17 @@ struct TrackEvalOptions {
   // truth: the first pose calibrates the tracker and the decoder; lengths: the box's take (the
   // calibration pose filmed before the clip, its lengths from firmware::calibrate); none.
   InitMode init = InitMode::none;
-  int lag = 10;               // smoother and decoder
-  int max_frames = 0;         // 0: the whole clip
-  bool i420 = false;          // feed the tracker YUV420 instead of BGR
+  int lag = 10;        // smoother and decoder
+  int max_frames = 0;  // 0: the whole clip
+  bool i420 = false;   // feed the tracker YUV420 instead of BGR
   // The camera: the simulated camera (platform/sim) unless `drawn` (the plain 2D stand-in).
   bool drawn = false;
   std::string skin_tone = "medium", costume = "magenta";
   float light_level = 1.0f;
-  DancerLook look{};  // the drawn stand-in's look
+  DancerLook look{};          // the drawn stand-in's look
   std::string snapshot_path;  // PNG of one tracked frame (blobs, ellipses, stick figure)
   int snapshot_frame = 0;
-  std::string trace_path;     // CSV per frame: part states and raw joint errors (diagnosis)
+  std::string trace_path;  // CSV per frame: part states and raw joint errors (diagnosis)
   // The simulated camera: 0 for the protocol's orthographic one, else a pinhole camera this far
   // from the nearest the body comes (as `mocap eval --perspective`).
   double pinhole_distance_m = 0;

@@ -13,7 +13,7 @@
 namespace mocap::eval {
 
 struct TrackingBenchOptions {
-  int frames = 90;   // rendered once, then tracked `repeats` times (best run reported)
+  int frames = 90;  // rendered once, then tracked `repeats` times (best run reported)
   int repeats = 3;
   int lag = 10;
 };
@@ -22,7 +22,8 @@ struct TrackingBenchOptions {
 // stage_us_per_frame {cell_masks, blobs, parts_and_joints}, smoothing_us_per_frame,
 // skin_pipeline_us_per_frame (BGR track + smooth + full-body decode),
 // tracking_allocations_per_frame.
-Result<nlohmann::json> run_tracking_bench(std::string_view bvh_text, const tracking::SkinModel& skin,
+Result<nlohmann::json> run_tracking_bench(std::string_view bvh_text,
+                                          const tracking::SkinModel& skin,
                                           const TrackingBenchOptions& options);
 
 }  // namespace mocap::eval
