@@ -40,7 +40,8 @@ std::filesystem::path cut_take(const std::filesystem::path& out, const std::stri
     two.append(line.data(), format_joints2d_row(line, f, f / 30.0, p, confidence, BodyKind::full));
   }
   for (int f = 0; f < rows3; ++f)
-    three.append(line.data(), format_joints3d_row(line, f, f / 30.0, m, confidence, BodyKind::full));
+    three.append(line.data(),
+                 format_joints3d_row(line, f, f / 30.0, m, confidence, BodyKind::full));
   testing::write_text(dir / kJoints2dCsv, two);
   testing::write_text(dir / kJoints3dCsv, three);
   return dir;
@@ -63,8 +64,8 @@ TEST(Recovery, WithoutTheTakesConfigTheLastFramesAreNotDecodedAndTheTakeIsStillR
 
 TEST(Recovery, RowsWithAPointFarOutsideTheImageAreNotDecoded) {
   const auto out = testing::scratch_dir();
-  const auto dir = cut_take(out, R"({"body": "full", "complete": false, "config": {}})", 12, 2,
-                            1.0e6f);
+  const auto dir =
+      cut_take(out, R"({"body": "full", "complete": false, "config": {}})", 12, 2, 1.0e6f);
   const auto r = recover_takes(out.string());
   ASSERT_EQ(r.size(), 1u);
   EXPECT_TRUE(r[0].ok) << r[0].error;
