@@ -52,7 +52,7 @@ struct CameraOptions {
   double pinhole_distance_px = 0;
   // false: the dancer is not drawn (frames show the empty hall; the truth's joints are still
   // hers, its labels and visibility empty), for a user that reads only the truth's joints:
-  // drawing is most of a frame's cost.
+  // drawing is the largest part of a frame's cost (perf: a third of a box scenario's time).
   bool draw_dancer = true;
   std::uint64_t seed = 1;  // noise, drift, drops and repeats; the same seed gives the same frames
 };
