@@ -6,7 +6,7 @@ target_include_directories(mocap_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_link_libraries(mocap_core PUBLIC Eigen3::Eigen PRIVATE XNNPACK::XNNPACK mocap_warnings)
 target_include_directories(mocap_core SYSTEM PRIVATE ${FLATBUFFERS_INCLUDE_DIR})
 
-# Unity builds (CMakePresets.json: the sanitizer, fuzz and cross presets) leave the decoder in a
-# translation unit of its own: FlipDecoder::Impl holds types of that file's anonymous namespace,
-# and the hot loops compile as they do in host-release.
-set_source_files_properties(src/flip_decoder.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+# Unity builds (CMakePresets.json) leave each of the decoder's files (flip_decoder*.cc) in a
+# translation unit of its own, so that its hot loops compile the same in every preset.
+file(GLOB MOCAP_DECODER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/flip_decoder*.cc)
+set_source_files_properties(${MOCAP_DECODER_SOURCES} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

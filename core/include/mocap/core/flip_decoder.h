@@ -57,10 +57,7 @@ inline constexpr std::array<std::array<float, kMaxLinks>, 2> kConfidenceByLink{{
 
 struct DecoderConfig {
   BodyKind body = BodyKind::upper;
-  // The default by measurement (docs/ACCURACY.md, 1 px noise, lag 10): the four costs are within
-  // 0.01-0.02 flip accuracy of each other; velocity is the best or tied in the box's condition
-  // (no known first pose) on the 57 CMU clips and on all 65, upper and full body, and best on
-  // the ten core clips in every condition. depth_change is 2-5x cheaper.
+  // The default by measurement: docs/RECONSTRUCTION.md, "Decoding", Costs.
   CostKind cost = CostKind::velocity;
   DecoderKind decoder = DecoderKind::fast;
   int lag = 10;           // frames; a frame's pose is final `lag` frames after it arrives
@@ -84,10 +81,8 @@ struct DecoderConfig {
   // image that 2D alone cannot tell apart). This lets a prior that disagrees with the path for
   // several frames correct a sign far from the image plane. Exact: a layer of the search (every
   // previous node seen through any set of such changes), in fixed memory. Infinity: off.
-  // 1024, with the learned prior at weight 64: chosen jointly on training clips (cmu_more, the
-  // split of scripts/prior-weight; scripts/reacquire-sweep, mean of the four body x init
-  // conditions): 128 / 32 (the earlier choice) 0.784, 256 / 32 0.791, 512 / 64 0.796, 1024 / 64
-  // 0.801, flat within 0.002 from there to 16384 and from weight 48 to 96 (docs/PRIOR.md).
+  // The default is chosen jointly with the learned prior's weight (64) on training clips only:
+  // docs/PRIOR.md, "The weight and the re-acquisition cost", has the sweep and its command.
   float reacquire_nats = 1024.0f;
   // Capacity of one layer (candidates of one frame, or pairs of them for second-order costs).
   int max_layer_nodes = 1 << 16;
@@ -167,6 +162,9 @@ struct DecoderStats {
   std::int64_t overflow_frames = 0;     // frames whose layer hit max_layer_nodes (best kept)
   std::int64_t capped_flip_frames = 0;  // transitions limited by max_flips_per_transition
   std::int64_t relaxed_frames = 0;      // no feasible candidate: constraints were relaxed
+  // The cheapest path's cost over the frames pushed (nats): each new layer's cheapest node,
+  // summed (layers are kept relative to it).
+  double path_cost = 0;
 };
 
 class FlipDecoder {

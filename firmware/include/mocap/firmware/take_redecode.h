@@ -1,17 +1,14 @@
 // A second pass over a closed take that had no calibration pose (or whose calibration failed):
-// its 2D joints decoded again from frame 0 with the link lengths the first pass ended with.
-// Online, the first frames are decoded with lengths still growing toward the true ones; on the
-// held-out clips knowing them from the start raises flip accuracy from 0.772 to 0.799 (upper
-// body) and from 0.780 to 0.818 (full body) (`mocap eval --init none --second-pass`;
-// docs/ACCURACY.md); through the tracker only 0.433 -> 0.442 and 0.399 -> 0.411, and MPJPE
-// worse where the tracker loses the dancer (docs/TRACKING.md). Runs on a host (`mocap redecode`),
-// after the take is copied off the box.
+// its 2D joints decoded again from frame 0 with the link lengths the first pass ended with, where
+// online the first frames were decoded with lengths still growing toward the true ones. Runs on
+// a host (`mocap redecode`), after the take is copied off the box. What it gains, and the
+// commands that measure it: docs/BOX.md, "A second pass for a take without the calibration pose".
 //
 // The take's joints3d.csv, take.bvh and take.json are rewritten, each through a temporary file
 // and a rename, in that order; take.json gains "second_pass". A run cut short leaves every file
 // whole, and running it again finishes the job (the passes give the same result every time).
 // The image evidence the box's tracker gave the first pass is not on disk, so the second pass
-// decodes without it (docs/TRACKING.md: end to end it has not yet raised flip accuracy).
+// decodes without it (what that evidence adds end to end: docs/TRACKING.md).
 #pragma once
 
 #include <cstdint>
