@@ -12,7 +12,7 @@
 #include "mocap/firmware/skin_joints_source.h"
 #include "mocap/firmware/truth_joints_source.h"
 #include "mocap/platform/debounce.h"
-#include "mocap/platform/sim_camera.h"
+#include "mocap/platform/scenario_camera.h"
 #include "mocap/platform/sim_gpio.h"
 
 namespace mocap::firmware {
@@ -33,7 +33,7 @@ namespace {
 // Hands each frame's truth to a test, then the frame to the real source.
 class TruthTap final : public JointsSource {
  public:
-  TruthTap(JointsSource& inner, const platform::SimCamera& camera,
+  TruthTap(JointsSource& inner, const platform::ScenarioCamera& camera,
            std::function<void(const platform::FrameView&, const platform::SimTruth&)> tap)
       : inner_(inner), camera_(camera), tap_(std::move(tap)) {}
   bool locate(const platform::FrameView& frame, TrackedFrame& out) override {
@@ -46,7 +46,7 @@ class TruthTap final : public JointsSource {
 
  private:
   JointsSource& inner_;
-  const platform::SimCamera& camera_;
+  const platform::ScenarioCamera& camera_;
   std::function<void(const platform::FrameView&, const platform::SimTruth&)> tap_;
 };
 
@@ -100,7 +100,7 @@ int run_sim_box(BoxConfig config, const SimRunOptions& options) {
     if (scenario->calibration_pose) dancer->set_calibration_times(std::move(presses));
   }
 
-  platform::SimCameraFaults camera_faults;
+  platform::ScenarioCameraFaults camera_faults;
   std::vector<std::int64_t> disk_full_at, kill_at;
   for (const auto& f : scenario->faults) {
     const std::int64_t t = platform::to_ns(f.t);
@@ -121,7 +121,7 @@ int run_sim_box(BoxConfig config, const SimRunOptions& options) {
   }
 
   platform::SimClock clock;
-  platform::SimCameraOptions camera_options;
+  platform::ScenarioCameraOptions camera_options;
   camera_options.fps = config.camera.fps;
   camera_options.width = config.camera.width;
   camera_options.height = config.camera.height;
@@ -129,12 +129,13 @@ int run_sim_box(BoxConfig config, const SimRunOptions& options) {
   camera_options.seed = scenario->seed;
   // On the truth joints the picture is only seen in the review video.
   camera_options.draw_dancer = !scenario->truth_joints || config.take.review_video;
-  auto camera_made = platform::SimCamera::create(clock, *dancer, camera_options, camera_faults);
+  auto camera_made =
+      platform::ScenarioCamera::create(clock, *dancer, camera_options, camera_faults);
   if (!camera_made) {
     std::fprintf(stderr, "mocapbox: %s\n", camera_made.error().c_str());
     return 1;
   }
-  platform::SimCamera& camera = **camera_made;
+  platform::ScenarioCamera& camera = **camera_made;
   const std::int64_t start_ns = clock.now_ns();
   platform::SimGpio gpio(clock, script, 1 << 16, [&](const platform::LedChange& c) {
     std::printf("[%9.3f] LED %s %s\n", platform::seconds(c.t_ns - start_ns),

@@ -1,14 +1,14 @@
-# The box's devices: camera (libcamera, video file, simulated), GPIO (libgpiod, simulated), clocks.
+# The box's devices: camera (libcamera, video file, simulated), GPIO (libgpiod, simulated).
 # Interfaces: platform/include/mocap/platform/*.h (namespace mocap::platform).
 set(MOCAP_PLATFORM_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/../include)
 
-# Interfaces, clocks, debouncing, the frame hand-off queue and the simulated buttons: no devices.
-add_library(mocap_platform STATIC clock.cc names.cc slot_queue.cc debounce.cc sim_gpio.cc)
+# The interfaces' names and the simulated buttons, on the clocks, queue and debouncer of support/.
+add_library(mocap_platform STATIC names.cc sim_gpio.cc)
 target_include_directories(mocap_platform PUBLIC ${MOCAP_PLATFORM_INCLUDE})
-target_link_libraries(mocap_platform PUBLIC mocap_core PRIVATE mocap_warnings)
+target_link_libraries(mocap_platform PUBLIC mocap_core mocap_platform_support PRIVATE mocap_warnings)
 
 # The simulated dancer and camera (host simulation: the renderer of platform/sim films it).
-add_library(mocap_sim_camera STATIC sim_dancer.cc sim_camera.cc)
+add_library(mocap_sim_camera STATIC sim_dancer.cc scenario_camera.cc)
 target_link_libraries(mocap_sim_camera PUBLIC mocap_platform mocap_sim opencv_core PRIVATE
                       mocap_warnings)
 target_include_directories(mocap_sim_camera SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

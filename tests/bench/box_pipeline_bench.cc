@@ -21,7 +21,7 @@
 #include "mocap/firmware/take_pipeline.h"
 #include "mocap/firmware/take_writer.h"
 #include "mocap/firmware/truth_joints_source.h"
-#include "mocap/platform/sim_camera.h"
+#include "mocap/platform/scenario_camera.h"
 
 namespace {
 
@@ -40,7 +40,7 @@ void BM_BoxFramePipeline(benchmark::State& state) {
   }
   dancer->set_calibration_times({0});
   platform::SimClock clock;
-  auto camera = platform::SimCamera::create(clock, *dancer, {}, {});
+  auto camera = platform::ScenarioCamera::create(clock, *dancer, {}, {});
   if (!camera) {
     state.SkipWithError(camera.error().c_str());
     return;

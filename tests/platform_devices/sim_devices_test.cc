@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "mocap/platform/sim_camera.h"
+#include "mocap/platform/scenario_camera.h"
 #include "mocap/platform/sim_gpio.h"
 
 namespace mocap::platform {
@@ -40,17 +40,17 @@ TEST(SimGpio, PlaysScriptedEdgesAsTimePassesAndRecordsLedChanges) {
   EXPECT_EQ(gpio.dropped_log_entries(), 2);  // counted, not silently lost
 }
 
-TEST(SimCamera, FramesAtTheRateWithDropsStallAndLoss) {
+TEST(ScenarioCamera, FramesAtTheRateWithDropsStallAndLoss) {
   auto dancer = SimDancer::from_bvh(fixture("cmu_05_02_excerpt.bvh"), {});
   ASSERT_TRUE(dancer.ok()) << dancer.error();
   SimClock clock;
-  SimCameraFaults faults;
+  ScenarioCameraFaults faults;
   faults.drops.push_back({kNsPerSecond, 3});
   faults.stalls.push_back({2 * kNsPerSecond, kNsPerSecond / 2});
   faults.loss_ns = 3 * kNsPerSecond;
-  auto made = SimCamera::create(clock, *dancer, {}, faults);
+  auto made = ScenarioCamera::create(clock, *dancer, {}, faults);
   ASSERT_TRUE(made.ok()) << made.error();
-  SimCamera& camera = **made;
+  ScenarioCamera& camera = **made;
   ASSERT_TRUE(camera.start().ok());
   FrameView f;
   int frames = 0, timeouts = 0;

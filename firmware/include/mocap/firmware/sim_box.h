@@ -9,7 +9,7 @@
 #include "mocap/firmware/box.h"
 #include "mocap/firmware/config.h"
 #include "mocap/firmware/scenario.h"
-#include "mocap/platform/sim_camera.h"
+#include "mocap/platform/scenario_camera.h"
 
 namespace mocap::firmware {
 

@@ -6,14 +6,14 @@
 #include <random>
 
 #include "mocap/firmware/joints_source.h"
-#include "mocap/platform/sim_camera.h"
+#include "mocap/platform/scenario_camera.h"
 
 namespace mocap::firmware {
 
 class TruthJointsSource final : public JointsSource {
  public:
   // `noise_px`: std. dev. of the noise per coordinate; `seed`: the noise's own generator.
-  TruthJointsSource(const platform::SimCamera& camera, double noise_px, std::uint64_t seed)
+  TruthJointsSource(const platform::ScenarioCamera& camera, double noise_px, std::uint64_t seed)
       : camera_(camera),
         noise_(0.0f, static_cast<float>(noise_px)),
         rng_(seed),
@@ -39,7 +39,7 @@ class TruthJointsSource final : public JointsSource {
   const char* name() const override { return "sim truth"; }
 
  private:
-  const platform::SimCamera& camera_;
+  const platform::ScenarioCamera& camera_;
   std::normal_distribution<float> noise_;
   std::mt19937_64 rng_;
   bool noisy_;

@@ -1,4 +1,5 @@
-// The simulated camera as the box sees a camera: the renderer's camera (mocap_sim,
+// The box's camera in a simulated scenario: a platform::Camera that plays the scenario (its
+// camera faults, simulated time) around the renderer's camera (sim::SimulatedCamera, mocap_sim,
 // platform/sim: the dancer as solids in a rehearsal hall, sensor noise, blur, lighting drift)
 // filming the simulated dancer, in simulated time (it owns the time: each frame moves the
 // SimClock to its timestamp), with the scenario's camera faults, and each frame's true joints for
@@ -21,7 +22,7 @@
 
 namespace mocap::platform {
 
-struct SimCameraFaults {
+struct ScenarioCameraFaults {
   struct Stall {
     std::int64_t t_ns = 0;
     std::int64_t duration_ns = 0;
@@ -38,7 +39,7 @@ struct SimCameraFaults {
   std::int64_t loss_duration_ns = -1;
 };
 
-struct SimCameraOptions {
+struct ScenarioCameraOptions {
   double fps = 30;
   int width = 640;
   int height = 480;
@@ -55,12 +56,12 @@ struct SimTruth {
   bool calibrating = false;
 };
 
-class SimCamera final : public Camera {
+class ScenarioCamera final : public Camera {
  public:
   // Allocates its frame slots here. Errors: options the renderer refuses.
-  static Result<std::unique_ptr<SimCamera>> create(SimClock& clock, const SimDancer& dancer,
-                                                   const SimCameraOptions& options,
-                                                   SimCameraFaults faults);
+  static Result<std::unique_ptr<ScenarioCamera>> create(SimClock& clock, const SimDancer& dancer,
+                                                        const ScenarioCameraOptions& options,
+                                                        ScenarioCameraFaults faults);
 
   Status start() override;
   void stop() override {}
@@ -95,17 +96,17 @@ class SimCamera final : public Camera {
     double duration_;
   };
 
-  SimCamera(SimClock& clock, const SimDancer& dancer, const SimCameraOptions& options,
-            SimCameraFaults faults);
+  ScenarioCamera(SimClock& clock, const SimDancer& dancer, const ScenarioCameraOptions& options,
+                 ScenarioCameraFaults faults);
   bool skipped(std::int64_t sequence) const;
   void resume_at_clock();  // the next frame is the first at or after the clock's time
 
   static constexpr int kSlots = 3;
   SimClock& clock_;
   const SimDancer& dancer_;
-  SimCameraOptions options_;
+  ScenarioCameraOptions options_;
   double fps_;
-  SimCameraFaults faults_;
+  ScenarioCameraFaults faults_;
   DancerPoses poses_;
   std::unique_ptr<sim::SimulatedCamera> camera_;
   int width_;

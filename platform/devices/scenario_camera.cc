@@ -1,5 +1,5 @@
-// The simulated camera (see sim_camera.h).
-#include "mocap/platform/sim_camera.h"
+// The box's camera in a simulated scenario (see scenario_camera.h).
+#include "mocap/platform/scenario_camera.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,10 +8,11 @@
 
 namespace mocap::platform {
 
-Result<std::unique_ptr<SimCamera>> SimCamera::create(SimClock& clock, const SimDancer& dancer,
-                                                     const SimCameraOptions& options,
-                                                     SimCameraFaults faults) {
-  std::unique_ptr<SimCamera> c(new SimCamera(clock, dancer, options, std::move(faults)));
+Result<std::unique_ptr<ScenarioCamera>> ScenarioCamera::create(SimClock& clock,
+                                                               const SimDancer& dancer,
+                                                               const ScenarioCameraOptions& options,
+                                                               ScenarioCameraFaults faults) {
+  std::unique_ptr<ScenarioCamera> c(new ScenarioCamera(clock, dancer, options, std::move(faults)));
   sim::CameraOptions o;
   o.width = options.width;
   o.height = options.height;
@@ -38,7 +39,7 @@ Result<std::unique_ptr<SimCamera>> SimCamera::create(SimClock& clock, const SimD
   return c;
 }
 
-Result<FrameView> SimCamera::empty_hall() {
+Result<FrameView> ScenarioCamera::empty_hall() {
   sim::CameraOptions o;
   o.width = options_.width;
   o.height = options_.height;
@@ -70,8 +71,8 @@ Result<FrameView> SimCamera::empty_hall() {
   return out;
 }
 
-SimCamera::SimCamera(SimClock& clock, const SimDancer& dancer, const SimCameraOptions& options,
-                     SimCameraFaults faults)
+ScenarioCamera::ScenarioCamera(SimClock& clock, const SimDancer& dancer,
+                               const ScenarioCameraOptions& options, ScenarioCameraFaults faults)
     : clock_(clock),
       dancer_(dancer),
       options_(options),
@@ -81,24 +82,24 @@ SimCamera::SimCamera(SimClock& clock, const SimDancer& dancer, const SimCameraOp
       width_(options.width),
       height_(options.height) {}
 
-Status SimCamera::start() {
+Status ScenarioCamera::start() {
   started_ = true;
   resume_at_clock();  // a camera connected after start-up begins at the clock's time
   return Ok{};
 }
 
-void SimCamera::resume_at_clock() {
+void ScenarioCamera::resume_at_clock() {
   next_sequence_ = std::max(
       next_sequence_, static_cast<std::int64_t>(
                           std::ceil(static_cast<double>(clock_.now_ns()) * 1e-9 * fps_ - 1e-6)));
   camera_->skip_to(next_sequence_);
 }
 
-std::int64_t SimCamera::frame_time_ns(std::int64_t sequence) const {
+std::int64_t ScenarioCamera::frame_time_ns(std::int64_t sequence) const {
   return static_cast<std::int64_t>(std::llround(static_cast<double>(sequence) * 1e9 / fps_));
 }
 
-bool SimCamera::skipped(std::int64_t sequence) const {
+bool ScenarioCamera::skipped(std::int64_t sequence) const {
   const std::int64_t t_ns = frame_time_ns(sequence);
   if (std::ranges::any_of(faults_.stalls, [&](const auto& s) {
         return t_ns >= s.t_ns && t_ns < s.t_ns + s.duration_ns;
@@ -111,7 +112,7 @@ bool SimCamera::skipped(std::int64_t sequence) const {
   });
 }
 
-FrameWait SimCamera::next_frame(FrameView& out, std::int64_t timeout_ns) {
+FrameWait ScenarioCamera::next_frame(FrameView& out, std::int64_t timeout_ns) {
   const std::int64_t deadline = clock_.now_ns() + timeout_ns;
   if (lost_ || !started_) {  // time goes on without frames
     clock_.advance_to(deadline);
@@ -175,11 +176,11 @@ FrameWait SimCamera::next_frame(FrameView& out, std::int64_t timeout_ns) {
   }
 }
 
-void SimCamera::release(const FrameView& frame) {
+void ScenarioCamera::release(const FrameView& frame) {
   if (frame.slot >= 0 && frame.slot < kSlots) busy_[static_cast<std::size_t>(frame.slot)] = false;
 }
 
-Status SimCamera::reopen() {
+Status ScenarioCamera::reopen() {
   if (!lost_) return Ok{};
   const std::int64_t now = clock_.now_ns();
   if (faults_.loss_ns < 0 || loss_over_ || faults_.loss_duration_ns < 0 ||
@@ -191,6 +192,8 @@ Status SimCamera::reopen() {
   return Ok{};
 }
 
-std::string SimCamera::error() const { return lost_ ? "sim camera: lost (scripted fault)" : ""; }
+std::string ScenarioCamera::error() const {
+  return lost_ ? "sim camera: lost (scripted fault)" : "";
+}
 
 }  // namespace mocap::platform
