@@ -3,33 +3,53 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace mocap::firmware {
+namespace {
+
+CalibrationWindowConfig window_config(const PipelineOptions& o) {
+  CalibrationWindowConfig c;
+  c.body = o.body;
+  c.frames = o.calibrate ? std::max(1, static_cast<int>(std::lround(o.calibration_s * o.fps))) : 0;
+  c.dancer_height_m = o.dancer_height_m;
+  c.follow_scale = o.body == BodyKind::full ? o.follow_floor : o.follow_face;
+  c.scale_half_window = o.scale_half_window;
+  c.principal_point = {0.5f * static_cast<float>(o.width), 0.5f * static_cast<float>(o.height)};
+  return c;
+}
+
+}  // namespace
+
+// The calibration window's frames go on to the decoder, its final poses into `out`.
+class TakePipeline::Rows final : public CalibratedFrameSink {
+ public:
+  Rows(TakePipeline& p, std::span<Pose3Row> out) : p_(p), out_(out) {}
+  int count() const { return n_; }
+
+  void calibrated(const Calibration& c) override {
+    if (!c.calibrated) return;
+    // Lengths, no sign: every link of the pose lies in the image plane (`mocap eval` and
+    // `mocap track-eval --init lengths` measure this start).
+    p_.decoder_->set_known_lengths(c.lengths);
+    p_.metres_per_pixel_ = c.metres_per_pixel;
+  }
+  void take(const Joints2& joints, const ImageEvidence* evidence, float body_scale) override {
+    p_.body_scale_ = body_scale;
+    if (p_.decoder_->push(joints, evidence, p_.estimate_)) p_.emit(p_.estimate_, out_, n_);
+  }
+
+ private:
+  TakePipeline& p_;
+  std::span<Pose3Row> out_;
+  int n_ = 0;
+};
 
 TakePipeline::TakePipeline(const PipelineOptions& options)
     : options_(options),
-      window_capacity_(
-          options.calibrate
-              ? std::max(1, static_cast<int>(std::lround(options.calibration_s * options.fps)))
-              : 0),
-      window_(static_cast<std::size_t>(std::max(window_capacity_, 1))),
-      window_faces_(window_.size()),
+      start_(window_config(options)),
       metres_per_pixel_(options.default_metres_per_pixel),
-      confidence_ring_(static_cast<std::size_t>(window_capacity_ + options.lag + 4 +
+      confidence_ring_(static_cast<std::size_t>(start_.window_frames() + options.lag + 4 +
                                                 options.scale_half_window)) {
-  const bool follow = options.body == BodyKind::full ? options.follow_floor : options.follow_face;
-  if (follow && options.calibrate) {
-    BodyScaleConfig scale;
-    scale.source = scale_source();
-    scale.principal_point = principal_point();
-    // Until a calibration sets it: one valid for either source.
-    scale.reference = static_cast<float>(options.height);
-    scale.half_window = options.scale_half_window;
-    scale_ = std::make_unique<BodyScale>(scale);
-    delayed_.resize(static_cast<std::size_t>(scale.half_window + 1));
-    scratch_.resize(window_.size());
-  }
   decoder_config_.body = options.body;
   decoder_config_.cost = options.cost;
   decoder_config_.lag = options.lag;
@@ -45,31 +65,15 @@ TakePipeline::~TakePipeline() = default;
 void TakePipeline::begin_take() {
   decoder_ = std::make_unique<FlipDecoder>(decoder_config_);
   for (const UnaryCost* u : options_.unary_costs) decoder_->add_unary_cost(u);
-  window_size_ = 0;
-  decided_ = window_capacity_ == 0;
-  calibration_ = Calibration{};
+  start_.begin();
   metres_per_pixel_ = options_.default_metres_per_pixel;
   frames_ = 0;
-  released_ = 0;
-  scale_active_ = false;
   body_scale_ = 1.0f;
-}
-
-ScaleSource TakePipeline::scale_source() const {
-  return options_.body == BodyKind::full ? ScaleSource::floor : ScaleSource::face;
-}
-
-float TakePipeline::face_reference() {
-  const auto end = static_cast<std::size_t>(window_size_);
-  const auto first =
-      std::min(static_cast<std::size_t>(std::max(calibration_.first_pose_frame, 0)), end);
-  return face_reference_size(std::span<const float>(window_faces_).subspan(first, end - first),
-                             scratch_);
 }
 
 void TakePipeline::begin_take(const LinkLengths& known) {
   begin_take();
-  decided_ = true;  // no calibration window: the lengths are known
+  start_.begin_without_window();  // no calibration window: the lengths are known
   decoder_->set_known_lengths(known);
 }
 
@@ -113,71 +117,18 @@ void TakePipeline::emit(const PoseEstimate& e, std::span<Pose3Row> out, int& n) 
   }
 }
 
-void TakePipeline::decide(std::span<Pose3Row> out, int& n) {
-  calibration_ =
-      calibrate(std::span<const Joints2>(window_.data(), static_cast<std::size_t>(window_size_)),
-                options_.body, options_.dancer_height_m);
-  if (calibration_.calibrated) {
-    // Lengths, no sign: every link of the pose lies in the image plane (`mocap eval` and
-    // `mocap track-eval --init lengths` measure this start).
-    decoder_->set_known_lengths(calibration_.lengths);
-    metres_per_pixel_ = calibration_.metres_per_pixel;
-    // A floor row above the horizon (a camera looking down at a dancer far off, or not level),
-    // or a face never seen whole, cannot be followed: the scale stays as calibrated.
-    if (scale_) {
-      BodyScaleConfig c = scale_->config();
-      c.reference = c.source == ScaleSource::floor ? calibration_.floor_row : face_reference();
-      if (validate(c).ok()) {
-        scale_->reset(c.reference);
-        scale_active_ = true;
-      }
-    }
-  }
-  decided_ = true;
-  for (int f = 0; f < window_size_; ++f)
-    feed(window_[static_cast<std::size_t>(f)], window_faces_[static_cast<std::size_t>(f)], nullptr,
-         out, n);
-}
-
-void TakePipeline::feed(const Joints2& joints, float face_size, const ImageEvidence* evidence,
-                        std::span<Pose3Row> out, int& n) {
-  if (!scale_active_) {
-    if (decoder_->push(joints, evidence, estimate_)) emit(estimate_, out, n);
-    return;
-  }
-  Delayed& d = delayed_[static_cast<std::size_t>(scale_->pushed()) % delayed_.size()];
-  d.joints = joints;
-  d.evidence = evidence ? *evidence : ImageEvidence{};
-  float scale = 1;
-  if (scale_->push(joints, face_size, scale)) release(scale, out, n);
-}
-
-void TakePipeline::release(float scale, std::span<Pose3Row> out, int& n) {
-  Delayed& d = delayed_[static_cast<std::size_t>(released_++) % delayed_.size()];
-  body_scale_ = scale;
-  BodyScale::unscale(d.joints, scale, principal_point());
-  if (decoder_->push(d.joints, &d.evidence, estimate_)) emit(estimate_, out, n);
-}
-
 int TakePipeline::push(const TrackedFrame& frame, std::span<Pose3Row> out) {
-  int n = 0;
   confidence_ring_[static_cast<std::size_t>(frames_) % confidence_ring_.size()] = frame.confidence;
   ++frames_;
-  if (!decided_) {
-    window_faces_[static_cast<std::size_t>(window_size_)] = frame.face_size;
-    window_[static_cast<std::size_t>(window_size_++)] = frame.joints;
-    if (window_size_ == window_capacity_) decide(out, n);
-    return n;
-  }
-  feed(frame.joints, frame.face_size, &frame.evidence, out, n);
-  return n;
+  Rows rows(*this, out);
+  start_.push(frame.joints, frame.face_size, &frame.evidence, rows);
+  return rows.count();
 }
 
 int TakePipeline::finish(std::span<Pose3Row> out) {
-  int n = 0;
-  if (!decided_) decide(out, n);  // a take shorter than the calibration window
-  float scale = 1;
-  while (scale_active_ && scale_->flush(scale)) release(scale, out, n);
+  Rows rows(*this, out);
+  start_.finish(rows);  // a take shorter than the calibration window, and the scale's delay
+  int n = rows.count();
   while (static_cast<std::size_t>(n) < out.size() && decoder_->flush(estimate_))
     emit(estimate_, out, n);
   return n;

@@ -4,9 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "mocap/core/bvh.h"
 #include "mocap/core/scene.h"
-#include "mocap/core/skeleton_map.h"
+#include "mocap/core/scene_from_bvh.h"
 
 namespace mocap::platform {
 namespace {
@@ -55,16 +54,15 @@ Joints3 make_t_pose(const LinkLengths& l, const std::array<float, kMaxLinks>& dr
 
 Result<SimDancer> SimDancer::from_bvh(const std::string& bvh_text,
                                       const SimDancerOptions& options) {
-  auto clip = parse_bvh(bvh_text);
-  if (!clip) return Error{"BVH: " + clip.error()};
-  auto map = map_skeleton(*clip, BodyKind::full, options.map);
-  if (!map) return Error{"skeleton map: " + map.error()};
   SceneOptions scene_options;
   scene_options.body = BodyKind::full;
   scene_options.fps = options.fps;
   scene_options.noise_px = 0;
-  auto scene = make_scene(model_positions(*clip, *map), clip->frame_time, scene_options);
-  if (!scene) return Error{"scene: " + scene.error()};
+  BvhSceneOptions bvh_options;
+  bvh_options.map = options.map;
+  auto loaded = scene_from_bvh(bvh_text, scene_options, bvh_options);
+  if (!loaded) return Error{loaded.error()};
+  Scene* scene = &loaded->scene;
   if (scene->truth.size() < 2) return Error{"BVH: the clip is shorter than two camera frames"};
 
   SimDancer d;

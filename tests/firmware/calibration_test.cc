@@ -1,5 +1,5 @@
 // The calibration pose: found in the simulated dancer's pose, lengths and scale recovered.
-#include "mocap/firmware/calibration.h"
+#include "mocap/core/calibration.h"
 
 #include <random>
 

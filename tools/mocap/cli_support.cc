@@ -93,8 +93,8 @@ void print(const nlohmann::json& j, bool json) {
     return;
   }
   // A short human summary; --json gives everything.
-  for (const char* key : {"clip", "body", "cost", "frames", "flip_accuracy", "mpjpe_mm",
-                          "pa_mpjpe_mm", "mpjve_mm", "decode_us_per_frame"})
+  for (const char* key : {"clip", "configuration", "body", "cost", "frames", "flip_accuracy",
+                          "mpjpe_mm", "pa_mpjpe_mm", "mpjve_mm", "decode_us_per_frame"})
     if (j.contains(key)) std::cout << key << ": " << j[key].dump() << "\n";
   if (j.contains("baselines"))
     for (const auto& [name, b] : j["baselines"].items())

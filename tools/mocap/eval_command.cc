@@ -53,6 +53,7 @@ int run_eval_command(EvalArgs& a) {
   }
   auto result = eval::run_eval(text, a.eo);
   if (!result) return fail(a.bvh + ": " + result.error());
+  result->update(a.priors.report());
   print(*result, a.json);
   return 0;
 }
@@ -60,8 +61,10 @@ int run_eval_command(EvalArgs& a) {
 
 Command add_eval_command(CLI::App& app) {
   auto* eval = app.add_subcommand("eval",
-                                  "Reconstruct a BVH clip from its 2D projection and "
-                                  "measure the result against the clip");
+                                  "Reconstruct a BVH clip from its 2D projection with the box's "
+                                  "decoder (its learned and anatomical pose priors; --paper for "
+                                  "the paper's, without them) and measure the result against "
+                                  "the clip");
   auto a = std::make_shared<EvalArgs>();
   auto& eo = a->eo;
   eval->add_option("--bvh", a->bvh, "BVH file")->required()->check(CLI::ExistingFile);
@@ -181,7 +184,7 @@ Command add_eval_command(CLI::App& app) {
   eval->add_flag(
       "--no-collisions", [a](std::int64_t) { a->eo.decoder.collisions = false; },
       "no collision constraints");
-  a->priors.add_to(*eval);
+  a->priors.add_to(*eval, /*box_defaults=*/true);
   eval->add_flag(
       "--no-prior-adapt", [a](std::int64_t) { a->eo.adapt_prior = false; },
       "with --init truth: keep the learned prior as trained (by default it is adapted "

@@ -16,10 +16,9 @@
 #include "cli_support.h"
 #include "command.h"
 #include "mocap/core/anatomical_prior.h"
-#include "mocap/core/bvh.h"
 #include "mocap/core/pose_prior.h"
 #include "mocap/core/scene.h"
-#include "mocap/core/skeleton_map.h"
+#include "mocap/core/scene_from_bvh.h"
 #include "mocap/eval/metrics.h"
 #include "mocap/eval/prior_file.h"
 
@@ -53,16 +52,15 @@ int run_prior_score(PriorScoreArgs& a) {
   for (const std::string& path : a.clips) {
     std::string text, error;
     if (!read_file(path, text, error)) return fail(error);
-    auto clip = parse_bvh(text);
-    if (!clip) return fail(path + ": BVH: " + clip.error());
-    auto map = map_skeleton(*clip, BodyKind::full);
-    if (!map) return fail(path + ": skeleton: " + map.error());
     SceneOptions so;
     so.body = body;
     so.noise_px = 0;
     so.yaw_deg = a.yaw;
-    auto scene = make_scene(model_positions(*clip, *map), clip->frame_time, so);
-    if (!scene) return fail(path + ": scene: " + scene.error());
+    BvhSceneOptions bo;
+    bo.source = path;
+    auto loaded = scene_from_bvh(text, so, bo);
+    if (!loaded) return fail(loaded.error());
+    const Scene* scene = &loaded->scene;
     std::int64_t arg_right = 0;
     std::array<std::int64_t, kMaxLinks> link_one{}, link_counted{};
     for (const Joints3& t : scene->truth) {

@@ -7,10 +7,9 @@
 
 #include "cli_support.h"
 #include "command.h"
-#include "mocap/core/bvh.h"
 #include "mocap/core/pose_prior.h"
 #include "mocap/core/scene.h"
-#include "mocap/core/skeleton_map.h"
+#include "mocap/core/scene_from_bvh.h"
 #include "mocap/eval/prior_file.h"
 
 namespace mocap::cli {
@@ -35,28 +34,23 @@ int run_prior_train(PriorTrainArgs& a) {
   for (const std::string& path : clips) {
     std::string text, error;
     if (!read_file(path, text, error)) return fail(error);
-    auto clip = parse_bvh(text);
-    if (!clip) return fail(path + ": BVH: " + clip.error());
-    auto map = map_skeleton(*clip, BodyKind::full);
-    if (!map) return fail(path + ": skeleton: " + map.error());
-    // The Bandai-Namco clips are non-commercial (CC BY-NC): nothing derived from them may ship.
-    if (map->convention == "Bandai-Namco")
-      return fail(path + ": a Bandai-Namco skeleton; those clips are for evaluation only");
-    std::vector<Joints3> joints = model_positions(*clip, *map);
-    // cgspeed conversions start with an added T-pose.
-    const auto skip = static_cast<std::size_t>(std::max(a.skip_first, 0));
-    if (joints.size() <= skip + 1) return fail(path + ": too few frames");
-    joints.erase(joints.begin(), joints.begin() + static_cast<std::ptrdiff_t>(skip));
     SceneOptions so;
     so.body = BodyKind::full;
     so.fps = a.fps;
     so.noise_px = 0;
-    auto scene = make_scene(joints, clip->frame_time, so);
-    if (!scene) return fail(path + ": scene: " + scene.error());
+    BvhSceneOptions bo;
+    bo.source = path;
+    bo.skip_first = std::max(a.skip_first, 0);  // cgspeed conversions start with an added T-pose
+    auto loaded = scene_from_bvh(text, so, bo);
+    if (!loaded) return fail(loaded.error());
+    // The Bandai-Namco clips are non-commercial (CC BY-NC): nothing derived from them may ship.
+    if (loaded->skeleton == "Bandai-Namco")
+      return fail(path + ": a Bandai-Namco skeleton; those clips are for evaluation only");
+    const Scene* scene = &loaded->scene;
     for (const Joints3& pose : scene->truth) trainer.add(pose, BodyKind::full);
     frames += static_cast<std::int64_t>(scene->truth.size());
     report["clips"].push_back({{"clip", std::filesystem::path(path).filename().string()},
-                               {"skeleton", std::string(map->convention)},
+                               {"skeleton", std::string(loaded->skeleton)},
                                {"frames", scene->truth.size()}});
   }
   auto prior = trainer.build();

@@ -13,9 +13,8 @@
 
 #include "cli_support.h"
 #include "command.h"
-#include "mocap/core/bvh.h"
 #include "mocap/core/scene.h"
-#include "mocap/core/skeleton_map.h"
+#include "mocap/core/scene_from_bvh.h"
 #include "mocap/sim/simulated_camera.h"
 
 namespace mocap::cli {
@@ -35,23 +34,20 @@ struct RenderArgs {
 Result<Scene> film_scene(const RenderArgs& a, BodyKind body) {
   std::string text, error;
   if (!read_file(a.bvh, text, error)) return Error{error};
-  auto clip = parse_bvh(text);
-  if (!clip) return Error{a.bvh + ": " + clip.error()};
-  std::vector<std::pair<std::string, std::string>> overrides;
-  if (!a.map_path.empty() && !read_map(a.map_path, overrides, error)) return Error{error};
+  BvhSceneOptions bo;
+  bo.source = a.bvh;
+  if (!a.map_path.empty() && !read_map(a.map_path, bo.map, error)) return Error{error};
   SceneOptions so;
   so.fps = a.camera.fps;
   so.noise_px = 0;
-  auto map = map_skeleton(*clip, BodyKind::full, overrides);
   so.body = BodyKind::full;
-  if (!map && body == BodyKind::upper) {
-    map = map_skeleton(*clip, BodyKind::upper, overrides);
-    so.body = BodyKind::upper;
+  auto loaded = scene_from_bvh(text, so, bo);
+  if (!loaded && body == BodyKind::upper) {  // a clip without legs
+    so.body = bo.map_body = BodyKind::upper;
+    loaded = scene_from_bvh(text, so, bo);
   }
-  if (!map) return Error{a.bvh + ": " + map.error()};
-  auto scene = make_scene(model_positions(*clip, *map), clip->frame_time, so);
-  if (!scene) return Error{a.bvh + ": " + scene.error()};
-  return scene;
+  if (!loaded) return Error{loaded.error()};
+  return std::move(loaded->scene);
 }
 
 std::optional<std::pair<int, int>> parse_size(const std::string& s) {

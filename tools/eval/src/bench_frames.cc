@@ -5,9 +5,8 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "mocap/core/bvh.h"
 #include "mocap/core/scene.h"
-#include "mocap/core/skeleton_map.h"
+#include "mocap/core/scene_from_bvh.h"
 #include "mocap/eval/alloc_counter.h"
 #include "mocap/sim/pose_source.h"
 #include "mocap/sim/simulated_camera.h"
@@ -21,15 +20,12 @@ tracking::ImageView bench_view(const cv::Mat& m, bool i420) {
 }
 
 Result<BenchFrames> render_bench_frames(std::string_view bvh_text, int frames) {
-  auto clip = parse_bvh(bvh_text);
-  if (!clip) return Error{"BVH: " + clip.error()};
-  auto map = map_skeleton(*clip, BodyKind::full);
-  if (!map) return Error{"skeleton: " + map.error()};
   SceneOptions so;
   so.body = BodyKind::full;
   so.noise_px = 0;
-  auto scene = make_scene(model_positions(*clip, *map), clip->frame_time, so);
-  if (!scene) return Error{"scene: " + scene.error()};
+  auto loaded = scene_from_bvh(bvh_text, so);
+  if (!loaded) return Error{loaded.error()};
+  const Scene* scene = &loaded->scene;
   const auto n =
       std::min<std::size_t>(scene->truth.size(), static_cast<std::size_t>(std::max(frames, 1)));
   const sim::ClipPoses poses(

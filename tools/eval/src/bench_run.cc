@@ -6,9 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "mocap/core/bvh.h"
 #include "mocap/core/scene.h"
-#include "mocap/core/skeleton_map.h"
+#include "mocap/core/scene_from_bvh.h"
 #include "mocap/eval/alloc_counter.h"
 #include "mocap/eval/evidence_sim.h"
 
@@ -61,11 +60,6 @@ Timed run(const Scene& scene, DecoderConfig config, std::size_t frames, int repe
 }  // namespace
 
 Result<nlohmann::json> run_bench(std::string_view bvh_text, const BenchOptions& options) {
-  auto clip = parse_bvh(bvh_text);
-  if (!clip) return Error{"BVH: " + clip.error()};
-  auto map = map_skeleton(*clip, BodyKind::full);
-  if (!map) return Error{"skeleton: " + map.error()};
-  const auto positions = model_positions(*clip, *map);
   nlohmann::json j;
   j["cost"] = std::string(cost_name(options.cost));
   j["lag"] = options.lag;
@@ -80,8 +74,9 @@ Result<nlohmann::json> run_bench(std::string_view bvh_text, const BenchOptions& 
     SceneOptions so;
     so.body = body;
     so.noise_px = options.noise_px;
-    auto scene = make_scene(positions, clip->frame_time, so);
-    if (!scene) return Error{"scene: " + scene.error()};
+    auto loaded = scene_from_bvh(bvh_text, so);
+    if (!loaded) return Error{loaded.error()};
+    const Scene* scene = &loaded->scene;
     DecoderConfig config;
     config.body = body;
     config.cost = options.cost;

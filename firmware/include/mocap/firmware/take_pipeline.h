@@ -1,5 +1,6 @@
-// A take's per-frame pipeline after the joints source: the calibration window, then the online
-// fixed-lag decoder (core FlipDecoder), giving each frame's 3D joints in metres once final.
+// A take's per-frame pipeline after the joints source: the calibration window and the body's
+// scale (core CalibrationWindow), then the online fixed-lag decoder (core FlipDecoder), giving
+// each frame's 3D joints in metres once final.
 #pragma once
 
 #include <array>
@@ -9,8 +10,9 @@
 #include <vector>
 
 #include "mocap/core/body_scale.h"
+#include "mocap/core/calibration.h"
+#include "mocap/core/calibration_window.h"
 #include "mocap/core/flip_decoder.h"
-#include "mocap/firmware/calibration.h"
 #include "mocap/firmware/joints_source.h"
 
 namespace mocap::firmware {
@@ -67,57 +69,34 @@ class TakePipeline {
   int finish(std::span<Pose3Row> out);
 
   // Rows push() or finish() can give at most at once.
-  int max_rows_per_push() const { return window_capacity_ + options_.lag + scale_delay() + 2; }
-  bool calibration_decided() const { return decided_; }
-  const Calibration& calibration() const { return calibration_; }
+  int max_rows_per_push() const {
+    return start_.window_frames() + options_.lag + start_.scale_delay() + 2;
+  }
+  bool calibration_decided() const { return start_.decided(); }
+  const Calibration& calibration() const { return start_.calibration(); }
   double metres_per_pixel() const { return metres_per_pixel_; }
   // The decoder's link lengths (px): calibrated, or estimated online so far.
   const LinkLengths& lengths() const;
   // Whether this take follows the body's scale (from what: scale_source()), and the last
   // frame's scale (1: as at calibration; 2: twice as large in the image).
-  bool follows_scale() const { return scale_active_; }
-  ScaleSource scale_source() const;
+  bool follows_scale() const { return start_.follows_scale(); }
+  ScaleSource scale_source() const { return start_.scale_source(); }
   // What the scale is measured against (BodyScaleConfig::reference) while it is followed.
-  float scale_reference() const { return scale_ ? scale_->config().reference : 0.0f; }
+  float scale_reference() const { return start_.scale_reference(); }
   float body_scale() const { return body_scale_; }
 
  private:
-  void decide(std::span<Pose3Row> out, int& n);
+  class Rows;  // the decoder behind the calibration window, writing final rows
   void emit(const PoseEstimate& estimate, std::span<Pose3Row> out, int& n);
-  // To the decoder, through the body scale's delay when it is on.
-  void feed(const Joints2& joints, float face_size, const ImageEvidence* evidence,
-            std::span<Pose3Row> out, int& n);
-  void release(float scale, std::span<Pose3Row> out, int& n);
-  int scale_delay() const { return scale_ ? scale_->lag() : 0; }
-  Eigen::Vector2f principal_point() const {
-    return {0.5f * static_cast<float>(options_.width), 0.5f * static_cast<float>(options_.height)};
-  }
-
-  struct Delayed {
-    Joints2 joints{};
-    ImageEvidence evidence{};
-  };
-  // The calibration window's face sizes from its first held frame: their median (NaN: none).
-  float face_reference();
 
   PipelineOptions options_;
   DecoderConfig decoder_config_;
   std::unique_ptr<FlipDecoder> decoder_;
-  int window_capacity_;
-  std::vector<Joints2> window_;      // the calibration window's 2D joints
-  std::vector<float> window_faces_;  // and face sizes
-  int window_size_ = 0;
-  bool decided_ = false;
-  Calibration calibration_;
+  CalibrationWindow start_;
   double metres_per_pixel_;
   std::vector<std::array<float, kJointCount>> confidence_ring_;  // by frame % size
   std::int64_t frames_ = 0;
   PoseEstimate estimate_{};
-  std::unique_ptr<BodyScale> scale_;  // with calibration and the body's follow_* only
-  std::vector<Delayed> delayed_;      // frames waiting for their scale, by frame % size
-  std::vector<float> scratch_;        // the window's face sizes, for their median
-  std::int64_t released_ = 0;
-  bool scale_active_ = false;
   float body_scale_ = 1.0f;
 };
 

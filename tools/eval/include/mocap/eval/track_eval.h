@@ -37,7 +37,8 @@ struct TrackEvalOptions {
   std::vector<std::pair<std::string, std::string>> map;
   BodyKind body = BodyKind::upper;
   // truth: the first pose calibrates the tracker and the decoder; lengths: the box's take (the
-  // calibration pose filmed before the clip, its lengths from firmware::calibrate); none.
+  // calibration pose filmed before the clip, its lengths from core calibrate(), calibration.h);
+  // none.
   InitMode init = InitMode::none;
   int lag = 10;        // smoother and decoder
   int max_frames = 0;  // 0: the whole clip

@@ -9,7 +9,7 @@
 #include "mocap/core/body_model.h"
 #include "mocap/core/frame_geometry.h"
 
-namespace mocap::firmware {
+namespace mocap {
 
 struct Calibration {
   bool calibrated = false;
@@ -43,4 +43,4 @@ bool looks_like_calibration_pose(const Joints2& px, BodyKind body);
 // `dancer_height_m` tall. Allocates nothing.
 Calibration calibrate(std::span<const Joints2> window, BodyKind body, double dancer_height_m);
 
-}  // namespace mocap::firmware
+}  // namespace mocap

@@ -1,5 +1,5 @@
 // The calibration pose: detection, link lengths, the first pose and scale (see calibration.h).
-#include "mocap/firmware/calibration.h"
+#include "mocap/core/calibration.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include "mocap/core/link_lengths.h"
 #include "mocap/core/scene.h"
 
-namespace mocap::firmware {
+namespace mocap {
 namespace {
 
 constexpr int kMaxWindow = 1024;
@@ -159,4 +159,4 @@ Calibration calibrate(std::span<const Joints2> window, BodyKind body, double dan
   return c;
 }
 
-}  // namespace mocap::firmware
+}  // namespace mocap
