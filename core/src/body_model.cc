@@ -14,8 +14,8 @@ constexpr std::array<std::string_view, kJointCount> kJointNames{
 }  // namespace
 
 std::string_view joint_name(Joint j) {
-  const int i = index(j);
-  return (i >= 0 && i < kJointCount) ? kJointNames[static_cast<std::size_t>(i)] : "?";
+  const std::size_t i = index(j);
+  return i < kJointNames.size() ? kJointNames[i] : "?";
 }
 
 std::optional<Joint> joint_from_name(std::string_view name) {

@@ -69,7 +69,7 @@ float BodyScale::ratio_of(const Joints2& joints, float face_size) const {
   } else {
     float row = -std::numeric_limits<float>::infinity();
     for (Joint j : {Joint::left_ankle, Joint::right_ankle}) {
-      const float v = joints[static_cast<std::size_t>(index(j))].y();
+      const float v = joints[index(j)].y();
       if (std::isfinite(v)) row = std::max(row, v);
     }
     const float horizon = config_.principal_point.y();

@@ -18,7 +18,7 @@ constexpr float kStillShare = 0.04f;
 // first frame or two after the dancer moves into it are the tracker catching up.
 constexpr float kLatestStartShare = 0.2f;
 
-Eigen::Vector2f at(const Joints2& p, Joint j) { return p[static_cast<std::size_t>(index(j))]; }
+Eigen::Vector2f at(const Joints2& p, Joint j) { return p[index(j)]; }
 
 // A segment from a to b pointing along `dir` (unit, image axes) within ~25 degrees.
 bool along(const Eigen::Vector2f& a, const Eigen::Vector2f& b, const Eigen::Vector2f& dir) {
@@ -135,19 +135,18 @@ Calibration calibrate(std::span<const Joints2> window, BodyKind body, double dan
   // The pose with the calibrated lengths: directions from the first held frame's 2D links, every
   // depth 0 (in the image plane); its height gives the scale.
   const Joints2& start = frame(first);
-  c.initial_pose[static_cast<std::size_t>(index(Joint::neck))] =
+  c.initial_pose[index(Joint::neck)] =
       Eigen::Vector3f(at(start, Joint::neck).x(), -at(start, Joint::neck).y(), 0);
   for (int l = 0; l < links; ++l) {
     const Link& link = kLinks[static_cast<std::size_t>(l)];
     Eigen::Vector2f d = at(start, link.child) - at(start, link.parent);
     d = Eigen::Vector2f(d.x(), -d.y()).normalized() * c.lengths.px[static_cast<std::size_t>(l)];
-    c.initial_pose[static_cast<std::size_t>(index(link.child))] =
-        c.initial_pose[static_cast<std::size_t>(index(link.parent))] +
-        Eigen::Vector3f(d.x(), d.y(), 0);
+    c.initial_pose[index(link.child)] =
+        c.initial_pose[index(link.parent)] + Eigen::Vector3f(d.x(), d.y(), 0);
   }
   // Scale: standing, head to the lower ankle is kHeadToAnkleM of kSubjectHeightM; the upper body
   // uses the anthropometric share of head + torso.
-  const auto y = [&c](Joint j) { return c.initial_pose[static_cast<std::size_t>(index(j))].y(); };
+  const auto y = [&c](Joint j) { return c.initial_pose[index(j)].y(); };
   const double extent_px = body == BodyKind::full ? y(Joint::head) - std::min(y(Joint::left_ankle),
                                                                               y(Joint::right_ankle))
                                                   : y(Joint::head) - y(Joint::waist);

@@ -57,8 +57,7 @@ int FactoredTables::index(int part, FlipMask mask) const {
 
 float FactoredTables::sum(FlipMask mask) const {
   float total = 0;
-  for (int p = 0; p < parts_; ++p)
-    total += table_[static_cast<std::size_t>(p)][static_cast<std::size_t>(index(p, mask))];
+  for (int p = 0; p < parts_; ++p) total += table_[static_cast<std::size_t>(p)][index(p, mask)];
   return total;
 }
 

@@ -285,8 +285,8 @@ double chain_length(const BvhClip& clip, int a, int b) {
 
 // SkeletonMap::head_top_offset for a head mapped by the table (see skeleton_map.h).
 Eigen::Vector3d missing_head_top(const BvhClip& clip, const SkeletonMap& map) {
-  const int head = map.source[static_cast<std::size_t>(index(Joint::head))];
-  const int ankle = map.source[static_cast<std::size_t>(index(Joint::left_ankle))];
+  const int head = map.source[index(Joint::head)];
+  const int ankle = map.source[index(Joint::left_ankle)];
   if (head < 0 || ankle < 0) return Eigen::Vector3d::Zero();
   const BvhJoint& point = clip.joints[static_cast<std::size_t>(head)];
   if (point.end_site && point.offset.norm() > 0) return Eigen::Vector3d::Zero();
@@ -335,7 +335,7 @@ Result<SkeletonMap> map_skeleton(
       problems += (problems.empty() ? "" : "; ") + unknown_clip_joint(clip, names, clip_name);
     }
     if (joint && source >= 0) {
-      map.source[static_cast<std::size_t>(index(*joint))] = source;
+      map.source[index(*joint)] = source;
       if (*joint == Joint::head) map.head_top_offset.setZero();
     }
   }
@@ -369,7 +369,7 @@ Joints3 pick_model_joints(const SkeletonMap& map, const std::vector<Eigen::Vecto
     const int source = map.source[j];
     if (source >= 0 && static_cast<std::size_t>(source) < world.size()) {
       Eigen::Vector3d p = world[static_cast<std::size_t>(source)];
-      if (j == static_cast<std::size_t>(index(Joint::head)) && !map.head_top_offset.isZero() &&
+      if (j == index(Joint::head) && !map.head_top_offset.isZero() &&
           static_cast<std::size_t>(source) < world_rotation.size()) {
         p += world_rotation[static_cast<std::size_t>(source)] * map.head_top_offset;
       }

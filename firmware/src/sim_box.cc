@@ -74,11 +74,11 @@ int run_sim_box(BoxConfig config, const SimRunOptions& options) {
 
   for (const auto& r : recover_takes(config.output_dir)) std::printf("%s\n", describe(r).c_str());
 
-  platform::SimDancerOptions dancer_options;
+  platform::DancerMotionOptions dancer_options;
   dancer_options.fps = config.camera.fps;
   dancer_options.calibration_s = config.calibration.seconds + 0.2;
   dancer_options.map = scenario->map;
-  auto dancer = platform::SimDancer::from_bvh(bvh_text, dancer_options);
+  auto dancer = platform::DancerMotion::from_bvh(bvh_text, dancer_options);
   if (!dancer) {
     std::fprintf(stderr, "mocapbox: %s: %s\n", scenario->bvh_path.c_str(), dancer.error().c_str());
     return 1;

@@ -21,7 +21,7 @@ struct Node {
   bool full_only;
 };
 
-constexpr int J(Joint j) { return index(j); }
+constexpr int J(Joint j) { return static_cast<int>(j); }
 
 // Depth-first, as written. End Sites of wrists and ankles are short hands and feet.
 constexpr std::array<Node, 24> kNodes{{
@@ -55,11 +55,10 @@ constexpr std::array<Node, 24> kNodes{{
 Joints3 rest_pose(const LinkLengthsM& l) {
   Joints3 p{};
   auto set = [&p](Joint j, Joint from, const Eigen::Vector3f& d, double length) {
-    p[static_cast<std::size_t>(index(j))] =
-        p[static_cast<std::size_t>(index(from))] + d * static_cast<float>(length);
+    p[index(j)] = p[index(from)] + d * static_cast<float>(length);
   };
   const Eigen::Vector3f x(1, 0, 0), y(0, 1, 0);
-  p[static_cast<std::size_t>(index(Joint::waist))] = Eigen::Vector3f::Zero();
+  p[index(Joint::waist)] = Eigen::Vector3f::Zero();
   set(Joint::neck, Joint::waist, y, l[link::torso]);
   set(Joint::head, Joint::neck, y, l[link::head]);
   set(Joint::left_shoulder, Joint::neck, x, l[link::left_clavicle]);
@@ -108,7 +107,7 @@ LinkLengthsM median_link_lengths(BodyKind body, const std::vector<Joints3>& fram
   for (int l = 0; l < link_count(body) && !frames.empty(); ++l) {
     const Link& link = kLinks[static_cast<std::size_t>(l)];
     for (std::size_t f = 0; f < frames.size(); ++f)
-      v[f] = (pos(frames[f], index(link.child)) - pos(frames[f], index(link.parent))).norm();
+      v[f] = (pos(frames[f], J(link.child)) - pos(frames[f], J(link.parent))).norm();
     std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
     lengths[static_cast<std::size_t>(l)] = v[v.size() / 2];
   }

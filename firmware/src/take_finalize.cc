@@ -102,9 +102,7 @@ Result<BvhPass> scan_rows(const std::string& path, BodyKind body,
       for (int l = 0; l < link_count(body); ++l) {
         const Link& link = kLinks[static_cast<std::size_t>(l)];
         (*link_lengths)[static_cast<std::size_t>(l)].push_back(
-            (row.joints[static_cast<std::size_t>(index(link.child))] -
-             row.joints[static_cast<std::size_t>(index(link.parent))])
-                .norm());
+            (row.joints[index(link.child)] - row.joints[index(link.parent)]).norm());
       }
   }
   if (!reader.error().empty()) return Error{reader.error()};

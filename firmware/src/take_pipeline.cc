@@ -90,8 +90,8 @@ void TakePipeline::emit(const PoseEstimate& e, std::span<Pose3Row> out, int& n) 
   Joints3 fitted = e.joints;
   for (int l = 0; l < links; ++l) {
     const Link& link = kLinks[static_cast<std::size_t>(l)];
-    const auto p = static_cast<std::size_t>(index(link.parent));
-    const auto c = static_cast<std::size_t>(index(link.child));
+    const auto p = index(link.parent);
+    const auto c = index(link.child);
     const Eigen::Vector3f d = e.joints[c] - e.joints[p];
     const float norm = d.norm();
     const float length = lengths.px[static_cast<std::size_t>(l)];

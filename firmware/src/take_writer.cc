@@ -34,8 +34,8 @@ class TakeWriter::Video {
     if (slot.found) {
       for (int l = 0; l < link_count(body); ++l) {
         const Link& link = kLinks[static_cast<std::size_t>(l)];
-        const auto& a = slot.joints[static_cast<std::size_t>(index(link.parent))];
-        const auto& b = slot.joints[static_cast<std::size_t>(index(link.child))];
+        const auto& a = slot.joints[index(link.parent)];
+        const auto& b = slot.joints[index(link.child)];
         cv::line(image, cv::Point2f(a.x(), a.y()), cv::Point2f(b.x(), b.y()), cv::Scalar(0, 255, 0),
                  2, cv::LINE_AA);
       }

@@ -8,7 +8,7 @@ target_include_directories(mocap_platform PUBLIC ${MOCAP_PLATFORM_INCLUDE})
 target_link_libraries(mocap_platform PUBLIC mocap_core mocap_platform_support PRIVATE mocap_warnings)
 
 # The simulated dancer and camera (host simulation: the renderer of platform/sim films it).
-add_library(mocap_sim_camera STATIC sim_dancer.cc scenario_camera.cc)
+add_library(mocap_sim_camera STATIC dancer_motion.cc scenario_camera.cc)
 target_link_libraries(mocap_sim_camera PUBLIC mocap_platform mocap_sim opencv_core PRIVATE
                       mocap_warnings)
 target_include_directories(mocap_sim_camera SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

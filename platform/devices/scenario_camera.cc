@@ -9,7 +9,7 @@
 namespace mocap::platform {
 
 Result<std::unique_ptr<ScenarioCamera>> ScenarioCamera::create(SimClock& clock,
-                                                               const SimDancer& dancer,
+                                                               const DancerMotion& dancer,
                                                                const ScenarioCameraOptions& options,
                                                                ScenarioCameraFaults faults) {
   std::unique_ptr<ScenarioCamera> c(new ScenarioCamera(clock, dancer, options, std::move(faults)));
@@ -39,6 +39,23 @@ Result<std::unique_ptr<ScenarioCamera>> ScenarioCamera::create(SimClock& clock,
   return c;
 }
 
+FrameView ScenarioCamera::view_of(const cv::Mat& image) const {
+  FrameView out;
+  out.width = width_;
+  out.height = height_;
+  out.planes[0] = image.data;
+  if (options_.yuv420) {  // one I420 buffer: Y, then U and V at a quarter of its size each
+    out.format = PixelFormat::yuv420;
+    out.planes[1] = image.data + width_ * height_;
+    out.planes[2] = out.planes[1] + width_ * height_ / 4;
+    out.strides = {width_, width_ / 2, width_ / 2};
+  } else {
+    out.format = PixelFormat::bgr24;
+    out.strides[0] = static_cast<int>(image.step[0]);
+  }
+  return out;
+}
+
 Result<FrameView> ScenarioCamera::empty_hall() {
   sim::CameraOptions o;
   o.width = options_.width;
@@ -55,23 +72,10 @@ Result<FrameView> ScenarioCamera::empty_hall() {
   sim::FrameTruth truth = camera->allocate_truth();
   if (auto s = camera->capture(empty_, truth); !s)
     return Error{"sim camera (empty hall): " + s.error()};
-  FrameView out;
-  out.width = width_;
-  out.height = height_;
-  out.planes[0] = empty_.data;
-  if (options_.yuv420) {
-    out.format = PixelFormat::yuv420;
-    out.planes[1] = empty_.data + width_ * height_;
-    out.planes[2] = out.planes[1] + width_ * height_ / 4;
-    out.strides = {width_, width_ / 2, width_ / 2};
-  } else {
-    out.format = PixelFormat::bgr24;
-    out.strides[0] = static_cast<int>(empty_.step[0]);
-  }
-  return out;
+  return view_of(empty_);
 }
 
-ScenarioCamera::ScenarioCamera(SimClock& clock, const SimDancer& dancer,
+ScenarioCamera::ScenarioCamera(SimClock& clock, const DancerMotion& dancer,
                                const ScenarioCameraOptions& options, ScenarioCameraFaults faults)
     : clock_(clock),
       dancer_(dancer),
@@ -155,19 +159,7 @@ FrameWait ScenarioCamera::next_frame(FrameView& out, std::int64_t timeout_ns) {
     truth.joints2 = st.joints2;
     truth.calibrating = dancer_.calibrating_at(t);
     busy_[static_cast<std::size_t>(slot)] = true;
-    out = FrameView{};
-    out.width = width_;
-    out.height = height_;
-    out.planes[0] = image.data;
-    if (options_.yuv420) {
-      out.format = PixelFormat::yuv420;
-      out.planes[1] = image.data + width_ * height_;
-      out.planes[2] = out.planes[1] + width_ * height_ / 4;
-      out.strides = {width_, width_ / 2, width_ / 2};
-    } else {
-      out.format = PixelFormat::bgr24;
-      out.strides[0] = static_cast<int>(image.step[0]);
-    }
+    out = view_of(image);
     out.sequence = next_sequence_++;
     out.timestamp_ns = t;
     out.slot = slot;

@@ -33,7 +33,7 @@ void BM_BoxFramePipeline(benchmark::State& state) {
   std::ifstream in(MOCAP_BENCH_CLIP);
   std::stringstream text;
   text << in.rdbuf();
-  auto dancer = platform::SimDancer::from_bvh(text.str(), {});
+  auto dancer = platform::DancerMotion::from_bvh(text.str(), {});
   if (!dancer) {
     state.SkipWithError(dancer.error().c_str());
     return;

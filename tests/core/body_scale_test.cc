@@ -25,8 +25,8 @@ BodyScaleConfig config(int half_window, float quantile = 0.5f) {
 Joints2 frame_with_ankles(float row, float lift = 30) {
   Joints2 j;
   j.fill(Eigen::Vector2f(320, 300));
-  j[static_cast<std::size_t>(index(Joint::left_ankle))] = Eigen::Vector2f(300, row);
-  j[static_cast<std::size_t>(index(Joint::right_ankle))] = Eigen::Vector2f(340, row - lift);
+  j[index(Joint::left_ankle)] = Eigen::Vector2f(300, row);
+  j[index(Joint::right_ankle)] = Eigen::Vector2f(340, row - lift);
   return j;
 }
 
@@ -84,14 +84,14 @@ TEST(BodyScale, HoldsItsLastScaleWhileTheFeetAreUnseenOrAboveTheHorizon) {
   ASSERT_TRUE(floor.push(frame_with_ankles(kHorizon + 1.2f * (kReference - kHorizon)), kNoFace, s));
   EXPECT_FLOAT_EQ(s, 1.2f);
   Joints2 lost = frame_with_ankles(kReference);
-  lost[static_cast<std::size_t>(index(Joint::left_ankle))].y() = NAN;
-  lost[static_cast<std::size_t>(index(Joint::right_ankle))].y() = NAN;
+  lost[index(Joint::left_ankle)].y() = NAN;
+  lost[index(Joint::right_ankle)].y() = NAN;
   ASSERT_TRUE(floor.push(lost, kNoFace, s));
   EXPECT_FLOAT_EQ(s, 1.2f);
   ASSERT_TRUE(floor.push(frame_with_ankles(kHorizon - 5, 0), kNoFace, s));
   EXPECT_FLOAT_EQ(s, 1.2f);
   // One ankle lost: the other is used.
-  lost[static_cast<std::size_t>(index(Joint::right_ankle))].y() = kReference;
+  lost[index(Joint::right_ankle)].y() = kReference;
   ASSERT_TRUE(floor.push(lost, kNoFace, s));
   EXPECT_FLOAT_EQ(s, 1.0f);
 }
@@ -133,7 +133,7 @@ TEST(BodyScale, UnscaleMovesTheJointsTowardThePrincipalPoint) {
   Joints2 j = frame_with_ankles(kReference);
   const Eigen::Vector2f c(320, kHorizon);
   BodyScale::unscale(j, 2.0f, c);
-  const auto ankle = static_cast<std::size_t>(index(Joint::left_ankle));
+  const auto ankle = index(Joint::left_ankle);
   EXPECT_FLOAT_EQ(j[ankle].x(), 310);
   EXPECT_FLOAT_EQ(j[ankle].y(), kHorizon + 0.5f * (kReference - kHorizon));
 }

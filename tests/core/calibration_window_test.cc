@@ -129,8 +129,8 @@ TEST(CalibrationWindow, AWindowNotInThePoseLeavesTheTakeUncalibrated) {
   w.begin();
   Recorder r;
   Joints2 arms_down = held_pose();
-  arms_down[static_cast<std::size_t>(index(Joint::left_wrist))] =
-      arms_down[static_cast<std::size_t>(index(Joint::left_shoulder))] + Eigen::Vector2f(0, 120);
+  arms_down[index(Joint::left_wrist)] =
+      arms_down[index(Joint::left_shoulder)] + Eigen::Vector2f(0, 120);
   for (int f = 0; f < 6; ++f) w.push(arms_down, NAN, nullptr, r);
   ASSERT_EQ(r.calibrations, 1);
   EXPECT_FALSE(r.calibration.calibrated);
@@ -151,8 +151,7 @@ TEST(CalibrationWindow, FollowsTheFloorWithTheHalfWindowsDelayAndTakesTheScaleOf
   ASSERT_TRUE(r.calibration.calibrated);
   ASSERT_TRUE(w.follows_scale());
   EXPECT_EQ(w.scale_source(), ScaleSource::floor);
-  EXPECT_NEAR(w.scale_reference(),
-              held_pose()[static_cast<std::size_t>(index(Joint::left_ankle))].y(), 1e-3f);
+  EXPECT_NEAR(w.scale_reference(), held_pose()[index(Joint::left_ankle)].y(), 1e-3f);
   EXPECT_EQ(r.frames.size(), 8u);  // the last two wait for their scale
   // The dancer 1.25 times as large in the image (nearer), about the principal point.
   Joints2 nearer = held_pose();

@@ -96,7 +96,7 @@ std::vector<SpecJoint> humanoid(const std::array<std::string, kJointCount>& n,
 }
 
 std::string mapped_name(const BvhClip& clip, const SkeletonMap& map, Joint j) {
-  const int s = map.source[static_cast<std::size_t>(index(j))];
+  const int s = map.source[index(j)];
   return s < 0 ? "(unmapped)" : clip.joints[static_cast<std::size_t>(s)].name;
 }
 

@@ -13,7 +13,7 @@
 #include "emulation.h"
 #include "mocap/core/scene.h"
 #include "mocap/firmware/sim_box.h"
-#include "mocap/platform/sim_dancer.h"
+#include "mocap/platform/dancer_motion.h"
 
 namespace mocap::firmware {
 namespace {
@@ -111,7 +111,7 @@ double mean_error(const TrackerTake& t, int offset, int first_row = 0) {
       const int c = t.joints2d.column(name + "_x");
       const Eigen::Vector2f p(static_cast<float>(row[static_cast<std::size_t>(c)]),
                               static_cast<float>(row[static_cast<std::size_t>(c) + 1]));
-      sum += (p - (*truth)[static_cast<std::size_t>(index(j))]).norm();
+      sum += (p - (*truth)[index(j)]).norm();
       ++n;
     }
   }
@@ -157,7 +157,7 @@ void expect_dancers_lengths(const TrackerTake& t, double link_share, double chai
   EXPECT_LE(c["first_pose_frame"].get<int>(), 2) << c.dump();
   // The body's scale is not followed unless asked (decoder.follow_floor).
   EXPECT_FALSE(c["follows_scale"].get<bool>()) << c.dump();
-  auto dancer = platform::SimDancer::from_bvh(
+  auto dancer = platform::DancerMotion::from_bvh(
       read_text(std::string(MOCAP_FIXTURES_DIR) + "/cmu_05_02.bvh"), {});
   ASSERT_TRUE(dancer.ok());
   const auto want = [&](int l) {

@@ -7,7 +7,7 @@
 
 #include "box_test_support.h"
 #include "mocap/core/scene.h"
-#include "mocap/platform/sim_dancer.h"
+#include "mocap/platform/dancer_motion.h"
 
 namespace mocap::firmware {
 namespace {
@@ -15,7 +15,7 @@ namespace {
 using testing::project;
 
 TEST(Calibration, RecoversLinkLengthsAndAFirstPoseFromANoisyCalibrationPose) {
-  auto dancer = platform::SimDancer::from_bvh(
+  auto dancer = platform::DancerMotion::from_bvh(
       testing::read_text(std::string(MOCAP_FIXTURES_DIR) + "/cmu_05_02.bvh"), {});
   ASSERT_TRUE(dancer.ok()) << dancer.error();
   std::mt19937_64 rng(7);
@@ -35,13 +35,13 @@ TEST(Calibration, RecoversLinkLengthsAndAFirstPoseFromANoisyCalibrationPose) {
   EXPECT_NEAR(c.metres_per_pixel, kMmPerPx / 1000.0, 0.05 * kMmPerPx / 1000.0);
   // Where the floor is: the lower ankle's row.
   const Joints2 still = project(dancer->calibration_pose());
-  const auto row = [&still](Joint j) { return still[static_cast<std::size_t>(index(j))].y(); };
+  const auto row = [&still](Joint j) { return still[index(j)].y(); };
   EXPECT_NEAR(c.floor_row, std::max(row(Joint::left_ankle), row(Joint::right_ankle)), 1.0);
   EXPECT_GT(c.floor_row, 240.0f);
 }
 
 TEST(Calibration, ADancingFirstFrameIsNoCalibration) {
-  auto dancer = platform::SimDancer::from_bvh(
+  auto dancer = platform::DancerMotion::from_bvh(
       testing::read_text(std::string(MOCAP_FIXTURES_DIR) + "/cmu_05_02.bvh"), {});
   ASSERT_TRUE(dancer.ok());
   std::vector<Joints2> window;
@@ -53,7 +53,7 @@ TEST(Calibration, ADancingFirstFrameIsNoCalibration) {
 
 // The window of a dancer who holds the calibration pose from frame `from` on; before that she
 // is dancing (frames 5 s into the clip).
-std::vector<Joints2> window_from(const platform::SimDancer& dancer, int from) {
+std::vector<Joints2> window_from(const platform::DancerMotion& dancer, int from) {
   std::vector<Joints2> window;
   for (int f = 0; f < 30; ++f)
     window.push_back(f < from
@@ -63,7 +63,7 @@ std::vector<Joints2> window_from(const platform::SimDancer& dancer, int from) {
 }
 
 TEST(Calibration, APoseReachedInTheFirstFramesCalibratesFromItsFirstHeldFrame) {
-  auto dancer = platform::SimDancer::from_bvh(
+  auto dancer = platform::DancerMotion::from_bvh(
       testing::read_text(std::string(MOCAP_FIXTURES_DIR) + "/cmu_05_02.bvh"), {});
   ASSERT_TRUE(dancer.ok());
   const Calibration c = calibrate(window_from(*dancer, 3), BodyKind::full, 1.70);
@@ -77,7 +77,7 @@ TEST(Calibration, APoseReachedInTheFirstFramesCalibratesFromItsFirstHeldFrame) {
 }
 
 TEST(Calibration, APoseTakenLateIsNoCalibration) {
-  auto dancer = platform::SimDancer::from_bvh(
+  auto dancer = platform::DancerMotion::from_bvh(
       testing::read_text(std::string(MOCAP_FIXTURES_DIR) + "/cmu_05_02.bvh"), {});
   ASSERT_TRUE(dancer.ok());
   // From frame 8 of 30: held for 73 % of the window, but not from its start.
@@ -87,7 +87,7 @@ TEST(Calibration, APoseTakenLateIsNoCalibration) {
 }
 
 TEST(Calibration, APoseNotHeldStillIsNoCalibration) {
-  auto dancer = platform::SimDancer::from_bvh(
+  auto dancer = platform::DancerMotion::from_bvh(
       testing::read_text(std::string(MOCAP_FIXTURES_DIR) + "/cmu_05_02.bvh"), {});
   ASSERT_TRUE(dancer.ok());
   // Arms out the whole time, but walking sideways 3 px a frame (90 px over the window).

@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "box_test_support.h"
-#include "mocap/platform/sim_dancer.h"
+#include "mocap/platform/dancer_motion.h"
 
 namespace mocap::firmware {
 namespace {
@@ -24,15 +24,15 @@ struct Walk {
 // 0.7 of its length (46 degrees out of the image plane) and the whole body `scale` times larger
 // about the image centre, as a pinhole camera sees a dancer who stepped nearer.
 Walk walk(float scale) {
-  auto dancer = platform::SimDancer::from_bvh(
+  auto dancer = platform::DancerMotion::from_bvh(
       testing::read_text(std::string(MOCAP_FIXTURES_DIR) + "/cmu_05_02.bvh"), {});
   EXPECT_TRUE(dancer.ok()) << dancer.error();
   const Joints2 pose = project(dancer->calibration_pose());
   Walk w;
   w.frames.assign(30, pose);
   Joints2 near = pose;
-  auto& wrist = near[static_cast<std::size_t>(index(Joint::left_wrist))];
-  const auto& elbow = near[static_cast<std::size_t>(index(Joint::left_elbow))];
+  auto& wrist = near[index(Joint::left_wrist)];
+  const auto& elbow = near[index(Joint::left_elbow)];
   w.forearm_px = (wrist - elbow).norm();
   wrist = elbow + 0.7f * (wrist - elbow);
   const Eigen::Vector2f centre(320, 240);
@@ -70,7 +70,7 @@ Decoded decode(const Walk& w, bool floor_scale) {
   if (n > 0) last = rows[static_cast<std::size_t>(n - 1)];
   EXPECT_EQ(count, static_cast<int>(w.frames.size()));
   EXPECT_TRUE(pipeline.calibration().calibrated);
-  const auto z = [&](Joint j) { return last.joints_m[static_cast<std::size_t>(index(j))].z(); };
+  const auto z = [&](Joint j) { return last.joints_m[index(j)].z(); };
   return {static_cast<float>(std::abs(z(Joint::left_wrist) - z(Joint::left_elbow)) /
                              pipeline.metres_per_pixel()),
           pipeline.body_scale(), pipeline.follows_scale()};

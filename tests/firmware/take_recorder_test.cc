@@ -11,7 +11,7 @@
 
 #include "box_test_support.h"
 #include "mocap/firmware/take_files.h"
-#include "mocap/platform/sim_dancer.h"
+#include "mocap/platform/dancer_motion.h"
 
 namespace mocap::firmware {
 namespace {
@@ -27,7 +27,7 @@ constexpr float kStepPx = 0.5f;                // the dancer moves this far righ
 // camera frame so that a row says which frame's joints it holds.
 const Joints2& calibration_pose() {
   static const Joints2 pose = [] {
-    auto dancer = platform::SimDancer::from_bvh(
+    auto dancer = platform::DancerMotion::from_bvh(
         testing::read_text(std::string(MOCAP_FIXTURES_DIR) + "/cmu_05_02.bvh"), {});
     EXPECT_TRUE(dancer.ok()) << dancer.error();
     Joints2 p = testing::project(dancer->calibration_pose());

@@ -7,7 +7,7 @@
 #include "mocap/eval/alloc_counter.h"
 #include "mocap/firmware/take_recorder.h"
 #include "mocap/firmware/take_writer.h"
-#include "mocap/platform/sim_dancer.h"
+#include "mocap/platform/dancer_motion.h"
 
 namespace mocap::firmware {
 namespace {
@@ -51,7 +51,7 @@ TEST(TakeAllocations, TheWriterAllocatesNothingPerRowMarkerOrFlush) {
 
 TEST(TakeAllocations, TheRecorderAllocatesNothingPerFrameOnceCalibrated) {
   const auto dir = testing::scratch_dir();
-  auto dancer = platform::SimDancer::from_bvh(
+  auto dancer = platform::DancerMotion::from_bvh(
       testing::read_text(std::string(MOCAP_FIXTURES_DIR) + "/cmu_05_02.bvh"), {});
   ASSERT_TRUE(dancer.ok()) << dancer.error();
   BoxConfig config;

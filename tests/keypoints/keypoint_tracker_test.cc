@@ -55,14 +55,13 @@ TEST(KeypointTracker, FindsThePlayerOnAPhotographWhereAnEyeDoes) {
   for (int i = 0; i < 3; ++i) ASSERT_TRUE(t->track(view_of(m), out).ok());  // the region settles
   EXPECT_TRUE(out.all_parts_found);
   for (const Checked& c : kHandChecked) {
-    const Eigen::Vector2f p = out.joints.joints[static_cast<std::size_t>(index(c.joint))];
+    const Eigen::Vector2f p = out.joints.joints[index(c.joint)];
     EXPECT_LT((p - Eigen::Vector2f(c.x, c.y)).norm(), kTolerancePx)
         << joint_name(c.joint) << " at " << p.transpose() << ", by eye " << c.x << " " << c.y;
-    EXPECT_GT(out.joints.confidence[static_cast<std::size_t>(index(c.joint))], 0.5f)
-        << joint_name(c.joint);
+    EXPECT_GT(out.joints.confidence[index(c.joint)], 0.5f) << joint_name(c.joint);
   }
   // The head is above the neck, the neck between the shoulders, the waist between the hips.
-  const auto at = [&](Joint j) { return out.joints.joints[static_cast<std::size_t>(index(j))]; };
+  const auto at = [&](Joint j) { return out.joints.joints[index(j)]; };
   EXPECT_LT(at(Joint::head).y(), at(Joint::neck).y() - 20);
   EXPECT_NEAR(at(Joint::neck).x(),
               0.5f * (at(Joint::left_shoulder).x() + at(Joint::right_shoulder).x()), 10);
@@ -136,20 +135,20 @@ TEST(KeypointTracker, AfterALossKeepsTheDancerWhenSomeoneElseIsInView) {
   auto t = make_tracker();
   tracking::TrackedFrame out;
   ASSERT_TRUE(t->track(view_of(alone), out).ok());
-  const float x = out.joints.joints[static_cast<std::size_t>(index(Joint::neck))].x();
+  const float x = out.joints.joints[index(Joint::neck)].x();
   ASSERT_LT(x, 200);
   ASSERT_TRUE(t->track(view_of(wall), out).ok());
   for (int i = 0; i < 3; ++i)
     ASSERT_TRUE(t->track(view_of(both), out).ok());  // the detector's turn
   ASSERT_TRUE(out.all_parts_found);
   EXPECT_EQ(t->stats().people_seen_max, 2);
-  EXPECT_NEAR(out.joints.joints[static_cast<std::size_t>(index(Joint::neck))].x(), x, 20);
+  EXPECT_NEAR(out.joints.joints[index(Joint::neck)].x(), x, 20);
   // A tracker that never saw her takes the detector's best person, the larger one on the right:
   // the choice above was the memory's, not the detector's order.
   auto fresh = make_tracker();
   ASSERT_TRUE(fresh->track(view_of(both), out).ok());
   ASSERT_TRUE(out.all_parts_found);
-  EXPECT_GT(out.joints.joints[static_cast<std::size_t>(index(Joint::neck))].x(), 400);
+  EXPECT_GT(out.joints.joints[index(Joint::neck)].x(), 400);
 }
 
 TEST(KeypointTracker, EveryOtherFrameLeavesTheFramesBetweenToTheSmoother) {

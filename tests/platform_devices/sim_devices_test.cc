@@ -41,7 +41,7 @@ TEST(SimGpio, PlaysScriptedEdgesAsTimePassesAndRecordsLedChanges) {
 }
 
 TEST(ScenarioCamera, FramesAtTheRateWithDropsStallAndLoss) {
-  auto dancer = SimDancer::from_bvh(fixture("cmu_05_02_excerpt.bvh"), {});
+  auto dancer = DancerMotion::from_bvh(fixture("cmu_05_02_excerpt.bvh"), {});
   ASSERT_TRUE(dancer.ok()) << dancer.error();
   SimClock clock;
   ScenarioCameraFaults faults;
@@ -76,10 +76,10 @@ TEST(ScenarioCamera, FramesAtTheRateWithDropsStallAndLoss) {
   EXPECT_FALSE(camera.error().empty());
 }
 
-TEST(SimDancer, HoldsTheCalibrationPoseAfterEachPress) {
-  SimDancerOptions o;
+TEST(DancerMotion, HoldsTheCalibrationPoseAfterEachPress) {
+  DancerMotionOptions o;
   o.calibration_s = 1.0;
-  auto dancer = SimDancer::from_bvh(fixture("cmu_05_02_excerpt.bvh"), o);
+  auto dancer = DancerMotion::from_bvh(fixture("cmu_05_02_excerpt.bvh"), o);
   ASSERT_TRUE(dancer.ok()) << dancer.error();
   dancer->set_calibration_times({kNsPerSecond});
   EXPECT_FALSE(dancer->calibrating_at(kNsPerSecond - 1));

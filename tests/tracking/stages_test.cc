@@ -178,9 +178,7 @@ TEST(Joints, EllipseEndsAndShoulderHeuristicLandNearTheTruth) {
   for (Joint j :
        {Joint::head, Joint::neck, Joint::left_shoulder, Joint::right_shoulder, Joint::left_elbow,
         Joint::right_elbow, Joint::left_wrist, Joint::right_wrist, Joint::waist})
-    EXPECT_LT((out.joints.joints[static_cast<std::size_t>(index(j))] - image_of(pose, j)).norm(),
-              16.0f)
-        << joint_name(j);
+    EXPECT_LT((out.joints.joints[index(j)] - image_of(pose, j)).norm(), 16.0f) << joint_name(j);
   // Calibrated on this pose, a moved pose is tracked to a few pixels.
   Joints2 truth;
   for (int k = 0; k < kJointCount; ++k)

@@ -16,11 +16,11 @@ namespace mocap::test {
 
 // Joints given in image px (u, v) with a depth z (toward the camera).
 inline void put(Joints3& p, Joint j, float u, float v, float z = 0) {
-  p[static_cast<std::size_t>(index(j))] = Eigen::Vector3f(u, -v, z);
+  p[index(j)] = Eigen::Vector3f(u, -v, z);
 }
 
 inline Eigen::Vector2f image_of(const Joints3& p, Joint j) {
-  const auto& v = p[static_cast<std::size_t>(index(j))];
+  const auto& v = p[index(j)];
   return {v.x(), -v.y()};
 }
 

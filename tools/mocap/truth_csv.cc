@@ -35,8 +35,7 @@ Result<TruthFrames> load_truth_csv(const std::string& path) {
         column(header, std::string(joint_name(static_cast<Joint>(j))) + "_u");
   if (col[0] < 0) return Error{path + ": no head_u column: not a `mocap render --truth` CSV"};
   TruthFrames t;
-  t.body =
-      col[static_cast<std::size_t>(index(Joint::left_hip))] >= 0 ? BodyKind::full : BodyKind::upper;
+  t.body = col[index(Joint::left_hip)] >= 0 ? BodyKind::full : BodyKind::upper;
   for (int row = 2; std::getline(in, line); ++row) {
     const auto v = cells(line);
     Joints2 f{};

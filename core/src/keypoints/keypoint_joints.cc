@@ -97,8 +97,7 @@ void depth_cues(const JointBases& b, const KeypointJointModel& model, BodyKind b
     cue.joint = static_cast<std::int8_t>(index(k.child));
     cue.reference = static_cast<std::int8_t>(index(k.parent));
     // The child nearer than the parent by this much (network depth: smaller is nearer).
-    cue.depth_px = model.depth.scale * (b.z[static_cast<std::size_t>(index(k.parent))] -
-                                        b.z[static_cast<std::size_t>(index(k.child))]);
+    cue.depth_px = model.depth.scale * (b.z[index(k.parent)] - b.z[index(k.child)]);
     cue.sigma_px = model.depth.sigma_px;
     evidence.add(cue);
   }
@@ -125,8 +124,7 @@ void KeypointJointFit::add(const JointBases& b, const Joints2& truth,
   if (!truth_z) return;
   for (int l = 0; l < kMaxLinks; ++l) {
     const Link& k = kLinks[static_cast<std::size_t>(l)];
-    const auto c = static_cast<std::size_t>(index(k.child)),
-               p = static_cast<std::size_t>(index(k.parent));
+    const auto c = index(k.child), p = index(k.parent);
     const double x = static_cast<double>(b.z[p]) - b.z[c];  // network: the child nearer by x
     const double y =
         static_cast<double>((*truth_z)[c]) - (*truth_z)[p];  // truth: + toward the camera

@@ -76,9 +76,9 @@ void JointEstimator::estimate(const PartTracker& parts, BodyJoints& out) {
     return Eigen::Vector2f(from + f.unit * (o.h * f.e_h + o.v * f.e_v));
   };
   const auto set = [&](Joint j, const Eigen::Vector2f& p, float c, JointFlag fl) {
-    out.joints[static_cast<std::size_t>(index(j))] = p;
-    out.confidence[static_cast<std::size_t>(index(j))] = fl == JointFlag::lost ? 0.0f : c;
-    out.flags[static_cast<std::size_t>(index(j))] = fl;
+    out.joints[index(j)] = p;
+    out.confidence[index(j)] = fl == JointFlag::lost ? 0.0f : c;
+    out.flags[index(j)] = fl;
   };
   const float c_body = std::min(belt.confidence, head.confidence);
   const JointFlag f_body = worst(flag_of(belt), flag_of(head));
@@ -133,7 +133,7 @@ bool JointEstimator::calibrate(const PartTracker& parts, const Joints2& truth) {
   const auto local = [&](const Eigen::Vector2f& d) {
     return BodyOffset{d.dot(f.e_h) / f.unit, d.dot(f.e_v) / f.unit};
   };
-  const auto T = [&](Joint j) { return truth[static_cast<std::size_t>(index(j))]; };
+  const auto T = [&](Joint j) { return truth[index(j)]; };
   JointModel m = model_;
   m.head = local(T(Joint::head) - parts.part(Part::head).ellipse.centre);
   m.neck = local(T(Joint::neck) - f.origin);

@@ -84,9 +84,9 @@ bool PartTracker::all_found() const {
 }
 
 void PartTracker::track_belt(const BlobLabeller& gold) {
-  const PartState& belt = parts_[static_cast<std::size_t>(index(Part::belt))];
-  Moments& m = seen_[static_cast<std::size_t>(index(Part::belt))];
-  bool& has = has_seen_[static_cast<std::size_t>(index(Part::belt))];
+  const PartState& belt = parts_[index(Part::belt)];
+  Moments& m = seen_[index(Part::belt)];
+  bool& has = has_seen_[index(Part::belt)];
   if (belt.status != PartStatus::lost) {
     const Eigen::Vector2f pc = belt.ellipse.centre + belt.velocity;
     const Eigen::Matrix2f g =
@@ -228,38 +228,36 @@ void PartTracker::match_skin(const BlobLabeller& skin) {
 void PartTracker::find_lost_skin(const BlobLabeller& skin, const std::array<bool, 64>& used_in) {
   std::array<bool, 64> used = used_in;
   const int nblobs = std::min(skin.blob_count(), kMaxBlobsSeen);
-  const PartState& belt = parts_[static_cast<std::size_t>(index(Part::belt))];
-  const bool have_belt =
-      belt.status != PartStatus::lost || has_seen_[static_cast<std::size_t>(index(Part::belt))];
-  const Eigen::Vector2f waist =
-      has_seen_[static_cast<std::size_t>(index(Part::belt))]
-          ? ellipse_of(seen_[static_cast<std::size_t>(index(Part::belt))]).centre
-          : belt.ellipse.centre;
+  const PartState& belt = parts_[index(Part::belt)];
+  const bool have_belt = belt.status != PartStatus::lost || has_seen_[index(Part::belt)];
+  const Eigen::Vector2f waist = has_seen_[index(Part::belt)]
+                                    ? ellipse_of(seen_[index(Part::belt)]).centre
+                                    : belt.ellipse.centre;
   // Lost parts, and predicted ones not matched this frame (a part that reappears away from its
   // prediction is taken back by where it is on the body).
   // Merged hands too: a hand whose prediction sat on another part while the hand itself moved
   // away is taken back by the blob that is really it.
   const auto lost = [&](Part p) {
-    const auto k = static_cast<std::size_t>(index(p));
+    const auto k = index(p);
     const bool hand = p == Part::left_hand || p == Part::right_hand;
     return (parts_[k].status != PartStatus::found && !has_seen_[k]) ||
            (hand && merged_with_[k] >= 0);
   };
   const auto plausible = [&](Part p, int b) {
-    const PartState& s = parts_[static_cast<std::size_t>(index(p))];
+    const PartState& s = parts_[index(p)];
     const auto area = static_cast<float>(4 * skin.blob(b).moments.n);
     if (s.status == PartStatus::lost || s.area_ref <= 0) return true;
     return area > 0.5f * s.area_ref && area < 1.8f * s.area_ref;
   };
   const auto take = [&](Part p, int b) {
-    const auto k = static_cast<std::size_t>(index(p));
+    const auto k = index(p);
     if (merged_with_[k] >= 0) {  // undo the split: the other part gets the whole blob back
       const auto q = static_cast<std::size_t>(merged_with_[k]);
       seen_[q] = skin.blob(split_blob_[k]).moments;
       merged_with_[q] = merged_with_[k] = -1;
     }
-    seen_[static_cast<std::size_t>(index(p))] = skin.blob(b).moments;
-    has_seen_[static_cast<std::size_t>(index(p))] = true;
+    seen_[index(p)] = skin.blob(b).moments;
+    has_seen_[index(p)] = true;
     used[static_cast<std::size_t>(b)] = true;
   };
   // A blob is taken for a part found anew when it is clearly more than noise: three times the
@@ -276,9 +274,7 @@ void PartTracker::find_lost_skin(const BlobLabeller& skin, const std::array<bool
     return skin.blob(b).moments.n >= min_part ||
            (for_lost_parts && confirmed[static_cast<std::size_t>(b)]);
   };
-  const auto is_lost = [&](Part p) {
-    return parts_[static_cast<std::size_t>(index(p))].status == PartStatus::lost;
-  };
+  const auto is_lost = [&](Part p) { return parts_[index(p)].status == PartStatus::lost; };
   if (lost(Part::head)) {
     int pick = -1;
     for (int b = 0; b < nblobs; ++b) {
@@ -286,7 +282,7 @@ void PartTracker::find_lost_skin(const BlobLabeller& skin, const std::array<bool
       const Ellipse e = ellipse_of(skin.blob(b).moments);
       if (aspect(e) > options_.head_max_aspect) continue;
       if (have_belt && e.centre.y() > waist.y() - 20.0f) continue;
-      const PartState& h = parts_[static_cast<std::size_t>(index(Part::head))];
+      const PartState& h = parts_[index(Part::head)];
       if (h.area_ref > 0 && (e.area_px < 0.5f * h.area_ref || e.area_px > 2.0f * h.area_ref))
         continue;
       if (have_belt && torso_ref_ > 0) {
@@ -300,11 +296,10 @@ void PartTracker::find_lost_skin(const BlobLabeller& skin, const std::array<bool
     if (pick >= 0) take(Part::head, pick);
   }
   // Torso scale for the leg zone: head to belt.
-  const PartState& head = parts_[static_cast<std::size_t>(index(Part::head))];
-  const Eigen::Vector2f head_c =
-      has_seen_[static_cast<std::size_t>(index(Part::head))]
-          ? ellipse_of(seen_[static_cast<std::size_t>(index(Part::head))]).centre
-          : head.ellipse.centre;
+  const PartState& head = parts_[index(Part::head)];
+  const Eigen::Vector2f head_c = has_seen_[index(Part::head)]
+                                     ? ellipse_of(seen_[index(Part::head)]).centre
+                                     : head.ellipse.centre;
   const bool full = options_.body == BodyKind::full;
   const float torso = have_belt ? std::max(waist.y() - head_c.y(), 40.0f) : 100.0f;
   // Feet are skin too: never taken for hands, whichever body is tracked.
@@ -373,7 +368,7 @@ void PartTracker::follow_unclaimed(const BlobLabeller& skin, const std::array<bo
 }
 
 void PartTracker::finish(Part p, const Moments* m, bool merged) {
-  PartState& s = parts_[static_cast<std::size_t>(index(p))];
+  PartState& s = parts_[index(p)];
   s.merged = merged;
   if (m != nullptr && m->n > 0) {
     const Ellipse e = ellipse_of(*m);
@@ -434,8 +429,8 @@ void PartTracker::update(const BlobLabeller& skin, const BlobLabeller& gold,
     const auto k = static_cast<std::size_t>(p);
     finish(static_cast<Part>(p), has_seen_[k] ? &seen_[k] : nullptr, merged_with_[k] >= 0);
   }
-  const PartState& head = parts_[static_cast<std::size_t>(index(Part::head))];
-  const PartState& belt = parts_[static_cast<std::size_t>(index(Part::belt))];
+  const PartState& head = parts_[index(Part::head)];
+  const PartState& belt = parts_[index(Part::belt)];
   if (head.status == PartStatus::found && belt.status == PartStatus::found && !head.merged) {
     const float t = (head.ellipse.centre - belt.ellipse.centre).norm();
     torso_ref_ = torso_ref_ <= 0 ? t : 0.95f * torso_ref_ + 0.05f * t;

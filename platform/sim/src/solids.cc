@@ -152,9 +152,7 @@ bool intersect(const Solid& s, double x, double y, Hit& hit) {
 void build_solids(const Joints3& pose, double height_px, const Magnification& magnification,
                   bool legs, Solids& out) {
   // The body height at a joint's depth.
-  const auto H = [&](Joint j) {
-    return height_px * static_cast<double>(magnification[static_cast<std::size_t>(index(j))]);
-  };
+  const auto H = [&](Joint j) { return height_px * static_cast<double>(magnification[index(j)]); };
   const CapsuleRadii& r = kCapsuleRadii;
   out.count = 0;
   auto add = [&out](const Solid& s) { out.items[out.count++] = s; };

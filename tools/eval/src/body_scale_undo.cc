@@ -25,7 +25,7 @@ float reference_row(const Scene& scene, bool from_truth) {
   for (std::size_t i = 0; i < frames; ++i) {
     float row = -1e30f;
     for (Joint j : {Joint::left_ankle, Joint::right_ankle}) {
-      const auto k = static_cast<std::size_t>(index(j));
+      const auto k = index(j);
       row = std::max(row, from_truth ? -scene.truth[i][k].y() : scene.observed[i][k].y());
     }
     rows.push_back(row);

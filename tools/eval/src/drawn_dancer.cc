@@ -11,10 +11,10 @@ namespace mocap::eval {
 namespace {
 
 cv::Point2f at(const Joints3& p, Joint j) {
-  const auto& v = p[static_cast<std::size_t>(index(j))];
+  const auto& v = p[index(j)];
   return {v.x(), -v.y()};
 }
-float depth(const Joints3& p, Joint j) { return p[static_cast<std::size_t>(index(j))].z(); }
+float depth(const Joints3& p, Joint j) { return p[index(j)].z(); }
 
 constexpr int kShift = 4;  // sub-pixel bits for cv drawing
 cv::Point fx(cv::Point2f p) {

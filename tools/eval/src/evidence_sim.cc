@@ -130,7 +130,7 @@ void ScaleSimulator::add_frame(const Joints3& truth, ImageEvidence& e) {
   const double z_ref = truth[index(Joint::waist)].z();
   const double sigma = std::hypot(options_.size_error, options_.size_drift);
   const auto add = [&](Joint j) {
-    double& drift = drift_[static_cast<std::size_t>(index(j))];
+    double& drift = drift_[index(j)];
     drift = drift_keep_ * drift +
             std::sqrt(1 - drift_keep_ * drift_keep_) * options_.size_drift * unit(rng_);
     const double error = options_.size_error * unit(rng_) + drift;

@@ -32,8 +32,8 @@ nlohmann::json number_or_null(double x) {
 }  // namespace
 
 SignOutcome sign_outcome(const Joints3& truth, const Joints3& estimate, int link) {
-  const int parent = index(kLinks[link].parent);
-  const int child = index(kLinks[link].child);
+  const std::size_t parent = index(kLinks[link].parent);
+  const std::size_t child = index(kLinks[link].child);
   const Eigen::Vector3d d = (truth[child] - truth[parent]).cast<double>();
   // Near the image plane the sign is meaningless (the reconstruction gives such links one
   // state), so those link-frames are not counted. A zero offset is never counted.

@@ -11,9 +11,7 @@ namespace {
 using tracking::Part;
 
 double depth_of(Part p, const Joints3& pose) {
-  const auto z = [&pose](Joint j) {
-    return static_cast<double>(pose[static_cast<std::size_t>(index(j))].z());
-  };
+  const auto z = [&pose](Joint j) { return static_cast<double>(pose[index(j)].z()); };
   switch (p) {
     case Part::head: return z(Joint::head);
     case Part::left_hand: return 0.5 * (z(Joint::left_elbow) + z(Joint::left_wrist));

@@ -59,7 +59,7 @@ void TrackDecoders::calibrated(const Calibration& c) {
 double TrackDecoders::calibration_scale() const {
   const double d = scene_.camera_distance_px;
   if (!calibrating_ || !(d > 0)) return 1.0;
-  return d / (d - truth3_[0][static_cast<std::size_t>(index(Joint::waist))].z());
+  return d / (d - truth3_[0][index(Joint::waist)].z());
 }
 
 void TrackDecoders::add_pose(MetricsAccumulator& m, const PoseEstimate& pose) const {
@@ -105,9 +105,7 @@ void TrackDecoders::report(nlohmann::json& j) const {
     const double d = scene_.camera_distance_px;
     for (std::size_t f = lead_; f < body_scales_.size() && f < truth3_.size(); ++f) {
       const double truth =
-          d > 0 ? d / (d - truth3_[f][static_cast<std::size_t>(index(Joint::waist))].z()) /
-                      calibration_scale()
-                : 1.0;
+          d > 0 ? d / (d - truth3_[f][index(Joint::waist)].z()) / calibration_scale() : 1.0;
       error.push_back(std::abs(body_scales_[f] / truth - 1));
     }
     j["body_scale"] = {{"source", start_.scale_source() == ScaleSource::floor ? "floor" : "face"},

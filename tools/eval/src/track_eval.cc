@@ -90,10 +90,8 @@ nlohmann::json calibration_json(const Calibration& calibration, const Scene& sce
 bool cue_matches_truth(const OcclusionCue& cue, const Joints3& truth) {
   const auto image_of = [](const Eigen::Vector3f& p) { return Eigen::Vector2f(p.x(), -p.y()); };
   const auto depth_at = [&](int l) {
-    const Eigen::Vector3f& a =
-        truth[static_cast<std::size_t>(index(kLinks[static_cast<std::size_t>(l)].parent))];
-    const Eigen::Vector3f& b =
-        truth[static_cast<std::size_t>(index(kLinks[static_cast<std::size_t>(l)].child))];
+    const Eigen::Vector3f& a = truth[index(kLinks[static_cast<std::size_t>(l)].parent)];
+    const Eigen::Vector3f& b = truth[index(kLinks[static_cast<std::size_t>(l)].child)];
     const Eigen::Vector2f a2 = image_of(a), d = image_of(b) - a2;
     const float t = d.squaredNorm() > 1e-6f
                         ? std::clamp((cue.at - a2).dot(d) / d.squaredNorm(), 0.0f, 1.0f)

@@ -11,7 +11,7 @@ namespace mocap::eval {
 void draw_joints(cv::Mat& img, const tracking::TrackedFrame& frame, BodyKind body) {
   const Joints2& j = frame.joints.joints;
   const auto pt = [&](Joint k) {
-    const auto& v = j[static_cast<std::size_t>(index(k))];
+    const auto& v = j[index(k)];
     return cv::Point(static_cast<int>(std::lround(v.x())), static_cast<int>(std::lround(v.y())));
   };
   for (int l = 0; l < link_count(body); ++l) {

@@ -78,7 +78,7 @@ constexpr int link_count(BodyKind body) { return body == BodyKind::upper ? 8 : k
 constexpr int joint_count(BodyKind body) {
   return body == BodyKind::upper ? kUpperJointCount : kJointCount;
 }
-constexpr int index(Joint j) { return static_cast<int>(j); }
+constexpr std::size_t index(Joint j) { return static_cast<std::size_t>(j); }
 
 // First link and number of links of a branch in the given body.
 struct BranchSpan {

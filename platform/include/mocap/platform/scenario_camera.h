@@ -17,7 +17,7 @@
 #include "mocap/core/body_model.h"
 #include "mocap/platform/camera.h"
 #include "mocap/platform/clock.h"
-#include "mocap/platform/sim_dancer.h"
+#include "mocap/platform/dancer_motion.h"
 #include "mocap/sim/simulated_camera.h"
 
 namespace mocap::platform {
@@ -59,7 +59,7 @@ struct SimTruth {
 class ScenarioCamera final : public Camera {
  public:
   // Allocates its frame slots here. Errors: options the renderer refuses.
-  static Result<std::unique_ptr<ScenarioCamera>> create(SimClock& clock, const SimDancer& dancer,
+  static Result<std::unique_ptr<ScenarioCamera>> create(SimClock& clock, const DancerMotion& dancer,
                                                         const ScenarioCameraOptions& options,
                                                         ScenarioCameraFaults faults);
 
@@ -86,24 +86,26 @@ class ScenarioCamera final : public Camera {
   // The dancer as the renderer's pose source (times in seconds).
   class DancerPoses final : public sim::PoseSource {
    public:
-    DancerPoses(const SimDancer& dancer, double duration_s)
+    DancerPoses(const DancerMotion& dancer, double duration_s)
         : dancer_(dancer), duration_(duration_s) {}
     Joints3 pose_at(double t_s) const override { return dancer_.pose_at(to_ns(t_s)); }
     double duration_s() const override { return duration_; }
 
    private:
-    const SimDancer& dancer_;
+    const DancerMotion& dancer_;
     double duration_;
   };
 
-  ScenarioCamera(SimClock& clock, const SimDancer& dancer, const ScenarioCameraOptions& options,
+  ScenarioCamera(SimClock& clock, const DancerMotion& dancer, const ScenarioCameraOptions& options,
                  ScenarioCameraFaults faults);
   bool skipped(std::int64_t sequence) const;
+  // A frame of the renderer's (BGR, or I420 in one buffer) as the box's camera hands it out.
+  FrameView view_of(const cv::Mat& image) const;
   void resume_at_clock();  // the next frame is the first at or after the clock's time
 
   static constexpr int kSlots = 3;
   SimClock& clock_;
-  const SimDancer& dancer_;
+  const DancerMotion& dancer_;
   ScenarioCameraOptions options_;
   double fps_;
   ScenarioCameraFaults faults_;

@@ -20,7 +20,7 @@ namespace mocap::tracking {
 
 enum class Part : std::uint8_t { head, left_hand, right_hand, belt, left_foot, right_foot };
 inline constexpr int kPartCount = 6;
-constexpr int index(Part p) { return static_cast<int>(p); }
+constexpr std::size_t index(Part p) { return static_cast<std::size_t>(p); }
 const char* part_name(Part p);
 
 enum class PartStatus : std::uint8_t {
@@ -66,7 +66,7 @@ class PartTracker {
   // the previous frame (shoulders, hips; px), for the costume cues. Writes cues to `evidence`.
   void update(const BlobLabeller& skin, const BlobLabeller& gold,
               const std::array<Eigen::Vector2f, 4>* torso_quad, ImageEvidence& evidence);
-  const PartState& part(Part p) const { return parts_[static_cast<std::size_t>(index(p))]; }
+  const PartState& part(Part p) const { return parts_[index(p)]; }
   // Every part of the body seen this frame.
   bool all_found() const;
   const PartOptions& options() const { return options_; }

@@ -1,5 +1,5 @@
-// The simulated dancer (see sim_dancer.h).
-#include "mocap/platform/sim_dancer.h"
+// The simulated dancer's motion (see dancer_motion.h).
+#include "mocap/platform/dancer_motion.h"
 
 #include <algorithm>
 #include <cmath>
@@ -14,7 +14,7 @@ namespace {
 // image plane, so its 2D length is its true length. Centred in the image.
 Joints3 make_t_pose(const LinkLengths& l, const std::array<float, kMaxLinks>& drop) {
   Joints3 p{};
-  auto at = [&p](Joint j) -> Eigen::Vector3f& { return p[static_cast<std::size_t>(index(j))]; };
+  auto at = [&p](Joint j) -> Eigen::Vector3f& { return p[index(j)]; };
   auto len = [&l](int link) { return l.px[static_cast<std::size_t>(link)]; };
   at(Joint::neck) = {0, 0, 0};
   // A trunk link from `from`, sideways by `side` (+1 left, -1 right, 0 none), down by its drop.
@@ -52,8 +52,8 @@ Joints3 make_t_pose(const LinkLengths& l, const std::array<float, kMaxLinks>& dr
 
 }  // namespace
 
-Result<SimDancer> SimDancer::from_bvh(const std::string& bvh_text,
-                                      const SimDancerOptions& options) {
+Result<DancerMotion> DancerMotion::from_bvh(const std::string& bvh_text,
+                                            const DancerMotionOptions& options) {
   SceneOptions scene_options;
   scene_options.body = BodyKind::full;
   scene_options.fps = options.fps;
@@ -65,7 +65,7 @@ Result<SimDancer> SimDancer::from_bvh(const std::string& bvh_text,
   Scene* scene = &loaded->scene;
   if (scene->truth.size() < 2) return Error{"BVH: the clip is shorter than two camera frames"};
 
-  SimDancer d;
+  DancerMotion d;
   d.options_ = options;
   d.frames_ = std::move(scene->truth);
   // Each link's length: the median over the clip (BVH bones are rigid; the median ignores the
@@ -74,9 +74,7 @@ Result<SimDancer> SimDancer::from_bvh(const std::string& bvh_text,
   for (int l = 0; l < kMaxLinks; ++l) {
     const auto& link = kLinks[static_cast<std::size_t>(l)];
     for (std::size_t f = 0; f < d.frames_.size(); ++f)
-      lengths[f] = (d.frames_[f][static_cast<std::size_t>(index(link.child))] -
-                    d.frames_[f][static_cast<std::size_t>(index(link.parent))])
-                       .norm();
+      lengths[f] = (d.frames_[f][index(link.child)] - d.frames_[f][index(link.parent)]).norm();
     std::nth_element(lengths.begin(), lengths.begin() + static_cast<long>(lengths.size() / 2),
                      lengths.end());
     d.lengths_.px[static_cast<std::size_t>(l)] = lengths[lengths.size() / 2];
@@ -88,8 +86,7 @@ Result<SimDancer> SimDancer::from_bvh(const std::string& bvh_text,
        {link::left_clavicle, link::right_clavicle, link::left_pelvis, link::right_pelvis}) {
     const auto& link = kLinks[static_cast<std::size_t>(l)];
     for (std::size_t f = 0; f < d.frames_.size(); ++f) {
-      const Eigen::Vector3f v = d.frames_[f][static_cast<std::size_t>(index(link.child))] -
-                                d.frames_[f][static_cast<std::size_t>(index(link.parent))];
+      const Eigen::Vector3f v = d.frames_[f][index(link.child)] - d.frames_[f][index(link.parent)];
       lengths[f] = v.norm() > 1e-6f ? std::clamp(-v.y() / v.norm(), -0.9f, 0.9f) : 0.0f;
     }
     std::nth_element(lengths.begin(), lengths.begin() + static_cast<long>(lengths.size() / 2),
@@ -100,12 +97,12 @@ Result<SimDancer> SimDancer::from_bvh(const std::string& bvh_text,
   return d;
 }
 
-void SimDancer::set_calibration_times(std::vector<std::int64_t> times_ns) {
+void DancerMotion::set_calibration_times(std::vector<std::int64_t> times_ns) {
   std::sort(times_ns.begin(), times_ns.end());
   holds_ = std::move(times_ns);
 }
 
-double SimDancer::clip_time(std::int64_t t_ns, double& since_hold_end_s, bool& in_hold) const {
+double DancerMotion::clip_time(std::int64_t t_ns, double& since_hold_end_s, bool& in_hold) const {
   const double t = static_cast<double>(t_ns) * 1e-9;
   double paused = 0;
   double covered_until = -1e300;  // end of the merged holds so far
@@ -126,14 +123,14 @@ double SimDancer::clip_time(std::int64_t t_ns, double& since_hold_end_s, bool& i
   return t - paused;
 }
 
-bool SimDancer::calibrating_at(std::int64_t t_ns) const {
+bool DancerMotion::calibrating_at(std::int64_t t_ns) const {
   double since = 0;
   bool in_hold = false;
   clip_time(t_ns, since, in_hold);
   return in_hold;
 }
 
-Joints3 SimDancer::pose_at(std::int64_t t_ns) const {
+Joints3 DancerMotion::pose_at(std::int64_t t_ns) const {
   double since = 0;
   bool in_hold = false;
   const double ct = clip_time(t_ns, since, in_hold);

@@ -1,6 +1,7 @@
-// The simulated dancer: a BVH clip's motion in the camera frame (core's scene protocol, looped
-// for long runs), interrupted by the calibration pose (facing the camera, arms out to the sides)
-// for a while after every RECORD press, then blending back into the dance.
+// The simulated dancer's motion, without pixels (sim::SimulatedCamera draws her): a BVH clip's
+// motion in the camera frame (core's scene protocol, looped for long runs), interrupted by the
+// calibration pose (facing the camera, arms out to the sides) for a while after every RECORD
+// press, then blending back into the dance.
 #pragma once
 
 #include <cstdint>
@@ -14,17 +15,18 @@
 
 namespace mocap::platform {
 
-struct SimDancerOptions {
+struct DancerMotionOptions {
   double fps = 30;             // the camera's rate: the clip is resampled to it
   double calibration_s = 1.2;  // how long the dancer holds the calibration pose
   double blend_s = 0.3;        // from the calibration pose back into the dance
   std::vector<std::pair<std::string, std::string>> map;  // model joint -> BVH joint overrides
 };
 
-class SimDancer {
+class DancerMotion {
  public:
   // Parses the BVH text and builds the motion (allocates here only). Errors name the problem.
-  static Result<SimDancer> from_bvh(const std::string& bvh_text, const SimDancerOptions& options);
+  static Result<DancerMotion> from_bvh(const std::string& bvh_text,
+                                       const DancerMotionOptions& options);
 
   // The dancer takes the calibration pose at each of these times (ns, any order).
   void set_calibration_times(std::vector<std::int64_t> times_ns);
@@ -39,11 +41,11 @@ class SimDancer {
   Joints3 calibration_pose() const { return t_pose_; }
 
  private:
-  SimDancer() = default;
+  DancerMotion() = default;
   // Clip time (s) at t: the time spent in calibration holds before t is taken off.
   double clip_time(std::int64_t t_ns, double& since_hold_end_s, bool& in_hold) const;
 
-  SimDancerOptions options_;
+  DancerMotionOptions options_;
   std::vector<Joints3> frames_;      // the clip at options_.fps, camera frame, px
   std::vector<std::int64_t> holds_;  // sorted calibration start times
   LinkLengths lengths_{};
