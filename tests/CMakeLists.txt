@@ -57,6 +57,10 @@ target_include_directories(mocap_keypoints_tests PRIVATE ${CMAKE_CURRENT_SOURCE_
 target_include_directories(mocap_keypoints_tests SYSTEM PRIVATE ${FLATBUFFERS_INCLUDE_DIR})
 target_compile_definitions(mocap_keypoints_tests PRIVATE MOCAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 mocap_test_suite(mocap_eval_tests eval SHARDS 4 mocap_eval)
+# eval_command_test.cc runs `mocap eval` against run_eval with the box's priors.
+target_compile_definitions(mocap_eval_tests PRIVATE MOCAP_CLI_COMMAND="${MOCAP_TARGET_LAUNCHER}$<TARGET_FILE:mocap>"
+                           MOCAP_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+add_dependencies(mocap_eval_tests mocap)
 target_include_directories(mocap_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_include_directories(mocap_eval_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 # The simulated camera; mocap_eval brings the allocation counter. The solids' geometry is tested
@@ -74,11 +78,18 @@ add_test(NAME mocap_cli.install COMMAND ${CMAKE_COMMAND} --install ${CMAKE_BINAR
 add_test(NAME mocap_cli.installed_binary_runs COMMAND ${CMAKE_CROSSCOMPILING_EMULATOR} ${CMAKE_BINARY_DIR}/test-install/bin/mocap bench --bvh ${MOCAP_FIXTURES_DIR}/cmu_131_01_excerpt.bvh --repeats 1 --exhaustive-frames 2 --keypoint-frames 2)
 set_tests_properties(mocap_cli.install PROPERTIES FIXTURES_SETUP installed)
 set_tests_properties(mocap_cli.installed_binary_runs PROPERTIES FIXTURES_REQUIRED installed PASS_REGULAR_EXPRESSION "allocations_per_frame")
+# mocap mirror-check on a clip the test renders (the simulated dancer: only that it measures).
+add_test(NAME mocap_cli.render_video COMMAND mocap render --bvh ${MOCAP_FIXTURES_DIR}/cmu_131_01_excerpt.bvh --out ${CMAKE_BINARY_DIR}/mirror_check.avi --frames 20)
+set_tests_properties(mocap_cli.render_video PROPERTIES FIXTURES_SETUP rendered_video)
+add_test(NAME mocap_cli.mirror_check_runs COMMAND mocap mirror-check ${CMAKE_BINARY_DIR}/mirror_check.avi --json)
+set_tests_properties(mocap_cli.mirror_check_runs PROPERTIES FIXTURES_REQUIRED rendered_video PASS_REGULAR_EXPRESSION "\"difference_x_px\"")
+add_test(NAME mocap_cli.mirror_check_not_a_video_fails COMMAND mocap mirror-check ${PROJECT_SOURCE_DIR}/README.md)
+set_tests_properties(mocap_cli.mirror_check_not_a_video_fails PROPERTIES WILL_FAIL TRUE)
 # The pose priors from the command line: the shipped prior and the anatomical terms in mocap eval,
 # and training a prior from a fixture clip.
 add_test(NAME mocap_cli.eval_with_priors COMMAND mocap eval --bvh ${MOCAP_FIXTURES_DIR}/cmu_131_01_excerpt.bvh --body full --prior ${PROJECT_SOURCE_DIR}/data/prior/cmu_pose_prior.bin --anatomy --json --no-baselines)
 set_tests_properties(mocap_cli.eval_with_priors PROPERTIES PASS_REGULAR_EXPRESSION "\"flip_accuracy\"")
-add_test(NAME mocap_cli.eval_adapts_the_prior_to_named_terms COMMAND mocap eval --bvh ${MOCAP_FIXTURES_DIR}/cmu_131_01_excerpt.bvh --init truth --prior ${PROJECT_SOURCE_DIR}/data/prior/cmu_pose_prior.bin --prior-adapt-terms neck-head,neck-waist --json --no-baselines)
+add_test(NAME mocap_cli.eval_adapts_the_prior_to_named_terms COMMAND mocap eval --bvh ${MOCAP_FIXTURES_DIR}/cmu_131_01_excerpt.bvh --init truth --paper --prior ${PROJECT_SOURCE_DIR}/data/prior/cmu_pose_prior.bin --prior-adapt-terms neck-head,neck-waist --json --no-baselines)
 set_tests_properties(mocap_cli.eval_adapts_the_prior_to_named_terms PROPERTIES PASS_REGULAR_EXPRESSION "\"terms\": \\[[ \n]*\"neck-head\",[ \n]*\"neck-waist\"")
 add_test(NAME mocap_cli.eval_bad_prior_adapt_term_fails COMMAND mocap eval --bvh ${MOCAP_FIXTURES_DIR}/cmu_131_01_excerpt.bvh --init truth --prior ${PROJECT_SOURCE_DIR}/data/prior/cmu_pose_prior.bin --prior-adapt-terms neck-tail)
 set_tests_properties(mocap_cli.eval_bad_prior_adapt_term_fails PROPERTIES PASS_REGULAR_EXPRESSION "--prior-adapt-terms: no link neck-tail")
@@ -137,11 +148,14 @@ set_tests_properties(mocap_cli.redecode_not_a_take_fails PROPERTIES PASS_REGULAR
 
 # The box: devices (sim backends, failure paths of the real ones) and firmware (config, states,
 # LEDs, takes end to end on the sim platform, running the mocapbox binary).
+# What the backends share (platform/support: clocks, the frame hand-off queue, debouncing).
+mocap_test_suite(mocap_platform_support_tests platform_support mocap_platform_support)
 mocap_test_suite(mocap_platform_device_tests platform_devices mocap_sim_camera mocap_libcamera mocap_gpiod mocap_video_file)
 # The libgpiod backend the build chose, linked against a fake of that API on a scripted chip.
 mocap_test_suite(mocap_gpiod_tests gpiod mocap_gpiod_objects GTest::gmock)
 target_sources(mocap_gpiod_tests PRIVATE gpiod/fake_gpiod_state.cc gpiod/fake_gpiod_v${MOCAP_GPIOD_API}.cc)
-mocap_test_suite(mocap_firmware_tests firmware SHARDS 10 mocap_firmware_sim)
+# opencv_videoio: take_writer_test.cc reads the review video back.
+mocap_test_suite(mocap_firmware_tests firmware SHARDS 10 mocap_firmware_sim opencv_videoio)
 target_compile_definitions(mocap_firmware_tests PRIVATE MOCAP_BOX_COMMAND="${MOCAP_TARGET_LAUNCHER}$<TARGET_FILE:mocapbox>"
                            MOCAP_CLI_COMMAND="${MOCAP_TARGET_LAUNCHER}$<TARGET_FILE:mocap>"
                            MOCAP_FIRMWARE_DIR="${PROJECT_SOURCE_DIR}/firmware"
@@ -151,6 +165,13 @@ target_include_directories(mocap_firmware_tests PRIVATE ${CMAKE_CURRENT_SOURCE_D
 mocap_test_suite(mocap_box_alloc_tests firmware_alloc SHARDS 4 mocap_firmware_sim mocap_eval)
 target_compile_definitions(mocap_box_alloc_tests PRIVATE MOCAP_BOX_COMMAND="${MOCAP_TARGET_LAUNCHER}$<TARGET_FILE:mocapbox>")
 target_include_directories(mocap_box_alloc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+# The web server for phones (when built: platform/web): attack tests over plain sockets, the
+# password file, sessions, login limits, and `mocap passwd`/`mocap serve` as a script runs them.
+if(TARGET mocap_web)
+  mocap_test_suite(mocap_web_tests web SHARDS 2 mocap_web)
+  target_compile_definitions(mocap_web_tests PRIVATE MOCAP_CLI_COMMAND="${MOCAP_TARGET_LAUNCHER}$<TARGET_FILE:mocap>")
+  add_dependencies(mocap_web_tests mocap)
+endif()
 
 # `mocap process` on a rendered video: tests/firmware/process_command_test.cc (the tracker, the
 # take layout, the frame count, missing and corrupt videos).

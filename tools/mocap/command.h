@@ -23,5 +23,8 @@ Command add_prior_score_command(CLI::App& app);
 Command add_render_command(CLI::App& app);
 Command add_process_command(CLI::App& app);
 Command add_redecode_command(CLI::App& app);
+Command add_mirror_check_command(CLI::App& app);
+Command add_serve_command(CLI::App& app);
+Command add_passwd_command(CLI::App& app);
 
 }  // namespace mocap::cli

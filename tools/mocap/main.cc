@@ -17,7 +17,8 @@ int main(int argc, char** argv) {
       mocap::cli::add_track_eval_command(app),   mocap::cli::add_prior_train_command(app),
       mocap::cli::add_prior_score_command(app),  mocap::cli::add_render_command(app),
       mocap::cli::add_process_command(app),      mocap::cli::add_redecode_command(app),
-      mocap::cli::add_keypoint_fit_command(app),
+      mocap::cli::add_keypoint_fit_command(app), mocap::cli::add_mirror_check_command(app),
+      mocap::cli::add_serve_command(app),        mocap::cli::add_passwd_command(app),
   };
   CLI11_PARSE(app, argc, argv);
   for (const auto& command : commands)

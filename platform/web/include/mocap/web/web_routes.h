@@ -1,0 +1,76 @@
+// What the web server answers, apart from HTTP plumbing (web_server.h):
+//   POST /login    form field `password`: a session cookie (and its CSRF token in the JSON), or
+//                  303 to / for a browser's form; 401 wrong, 429 too many tries (Retry-After)
+//   POST /logout   ends the session (needs the CSRF token: header X-CSRF-Token or field csrf_token)
+//   GET /api/takes the closed takes, newest first (take_catalog.h)
+//   GET /api/state what serves (here: a folder of takes, not a box) and the CSRF token
+//   GET /takes/NAME/FILE  a take's file (one byte range when asked)
+//   GET /, /take.html, /login.html, /app.js, /style.css  the pages (web_assets.h)
+// Without a valid session each but /login and the login page's files answers 401 (the pages:
+// 303 to the login page) and names no take. POSTs whose Origin or
+// Referer is another site answer 403 and change nothing. Thread-safe.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "mocap/web/login_limiter.h"
+#include "mocap/web/sessions.h"
+#include "mocap/web/take_catalog.h"
+
+namespace mocap::web {
+
+inline constexpr const char* kSessionCookie = "mocap_session";
+inline constexpr const char* kCsrfHeader = "X-CSRF-Token";
+
+struct Request {
+  std::string method, path;  // path exactly as sent (not percent-decoded)
+  std::string client;        // the peer's address
+  std::string host, origin, referer, accept, range, csrf_header;  // headers; empty when absent
+  std::string cookie;                                             // the session cookie's value
+  std::string body;
+};
+
+struct Reply {
+  int status = 200;
+  std::string content_type = "application/json";
+  std::vector<std::pair<std::string, std::string>> headers;
+  std::string body;
+  std::optional<TakeFile> file;  // served from `offset`, `length` bytes, instead of body
+  std::uint64_t offset = 0, length = 0;
+};
+
+struct RoutesOptions {
+  std::string password_file;  // read at each login, so `mocap passwd` takes effect at once
+  std::string assets_dir;     // the pages' files (web_assets.h)
+  std::int64_t session_lifetime_ms = 12 * 3600 * 1000LL;
+  LoginLimits login;
+  std::function<std::int64_t()> now_ms;         // steady clock, ms
+  std::function<void(const std::string&)> log;  // refused logins, password file errors
+};
+
+class Routes {
+ public:
+  Routes(TakeCatalog catalog, RoutesOptions options);
+  Reply handle(const Request& request);
+
+ private:
+  Reply login(const Request& request);
+  Reply logout(const Request& request, const std::string& csrf);
+  Reply take_file(const Request& request);
+  Reply state(const std::string& csrf);
+  Reply asset(const Request& request, bool logged_in) const;
+
+  TakeCatalog catalog_;
+  RoutesOptions options_;
+  Sessions sessions_;
+  std::mutex login_mutex_;  // one password check at a time (each costs 64 MiB and ~0.1 s)
+  LoginLimiter limiter_;
+};
+
+}  // namespace mocap::web
