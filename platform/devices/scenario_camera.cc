@@ -8,17 +8,25 @@
 
 namespace mocap::platform {
 
-Result<std::unique_ptr<ScenarioCamera>> ScenarioCamera::create(SimClock& clock,
-                                                               const DancerMotion& dancer,
-                                                               const ScenarioCameraOptions& options,
-                                                               ScenarioCameraFaults faults) {
-  std::unique_ptr<ScenarioCamera> c(new ScenarioCamera(clock, dancer, options, std::move(faults)));
+namespace {
+// The renderer's camera for the scenario's: size, rate, pixel format and sensor noise seed.
+sim::CameraOptions renderer_options(const ScenarioCameraOptions& options) {
   sim::CameraOptions o;
   o.width = options.width;
   o.height = options.height;
   o.fps = options.fps;
   o.format = options.yuv420 ? sim::PixelFormat::yuv420 : sim::PixelFormat::bgr;
   o.seed = options.seed;
+  return o;
+}
+}  // namespace
+
+Result<std::unique_ptr<ScenarioCamera>> ScenarioCamera::create(SimClock& clock,
+                                                               const DancerMotion& dancer,
+                                                               const ScenarioCameraOptions& options,
+                                                               ScenarioCameraFaults faults) {
+  std::unique_ptr<ScenarioCamera> c(new ScenarioCamera(clock, dancer, options, std::move(faults)));
+  sim::CameraOptions o = renderer_options(options);
   o.draw_dancer = options.draw_dancer;
   // The scripted drops and stalls: sensor frames that never arrive (the sequence jumps).
   for (std::int64_t s = 0, n = std::llround(24 * 3600 * options.fps); s < n; ++s) {
@@ -57,12 +65,7 @@ FrameView ScenarioCamera::view_of(const cv::Mat& image) const {
 }
 
 Result<FrameView> ScenarioCamera::empty_hall() {
-  sim::CameraOptions o;
-  o.width = options_.width;
-  o.height = options_.height;
-  o.fps = options_.fps;
-  o.format = options_.yuv420 ? sim::PixelFormat::yuv420 : sim::PixelFormat::bgr;
-  o.seed = options_.seed;
+  sim::CameraOptions o = renderer_options(options_);
   Joints3 off_stage = sim::zero_joints();
   for (auto& p : off_stage) p = Eigen::Vector3f(-1e5f, 0, 0);  // the dancer far off stage
   const sim::StillPose still(off_stage, 1.0);
