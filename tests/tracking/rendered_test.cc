@@ -42,8 +42,8 @@ TEST(Rendered, CmuDanceExcerptIsTrackedNearTheTruth) {
   mean /= static_cast<double>(errors.size());
   std::sort(errors.begin(), errors.end());
   const double p95 = errors[errors.size() * 95 / 100];
-  EXPECT_LT(mean, 6.0);  // measured 3.7 px
-  EXPECT_LT(p95, 16.0);  // measured 10.4 px
+  EXPECT_LT(mean, 6.0);  // measured 5.2 px
+  EXPECT_LT(p95, 16.0);  // measured 11.7 px
   EXPECT_GT(static_cast<double>(found) / frames, 0.8);
   std::printf("rendered excerpt: %d frames, mean %.2f px, p95 %.2f px, all parts found %.2f\n",
               frames, mean, p95, static_cast<double>(found) / frames);
