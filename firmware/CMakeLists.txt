@@ -3,7 +3,7 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgproc videoio)
 find_package(OpenSSL REQUIRED)  # SHA-256 of the pose networks' files
 file(GLOB MOCAP_FIRMWARE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
-list(FILTER MOCAP_FIRMWARE_SOURCES EXCLUDE REGEX "sim_box\\.cc$")
+list(FILTER MOCAP_FIRMWARE_SOURCES EXCLUDE REGEX "(sim_box|box_web)\\.cc$")
 add_library(mocap_firmware STATIC ${MOCAP_FIRMWARE_SOURCES})
 target_include_directories(mocap_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mocap_firmware PUBLIC mocap_core mocap_platform nlohmann_json::nlohmann_json
@@ -13,8 +13,18 @@ target_compile_definitions(mocap_firmware PRIVATE MOCAP_VERSION="${PROJECT_VERSI
                            MOCAP_INSTALL_DATA_DIR="${CMAKE_INSTALL_PREFIX}/share/mocapbox"
                            MOCAP_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
+# The web server inside the box, with platform/web when that is built (else the box logs that it
+# has none and records as ever).
+add_library(mocap_box_web STATIC src/box_web.cc)
+target_link_libraries(mocap_box_web PUBLIC mocap_firmware PRIVATE mocap_warnings)
+if(TARGET mocap_web)
+  target_link_libraries(mocap_box_web PRIVATE mocap_web)
+  target_compile_definitions(mocap_box_web PRIVATE MOCAP_BOX_WEB=1)
+endif()
+
 add_library(mocap_firmware_sim STATIC src/sim_box.cc)
-target_link_libraries(mocap_firmware_sim PUBLIC mocap_firmware mocap_sim_camera PRIVATE mocap_warnings)
+target_link_libraries(mocap_firmware_sim PUBLIC mocap_firmware mocap_box_web mocap_sim_camera
+                      PRIVATE mocap_warnings)
 
 add_executable(mocapbox main.cc)
 target_link_libraries(mocapbox PRIVATE mocap_firmware_sim mocap_libcamera mocap_gpiod CLI11::CLI11

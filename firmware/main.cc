@@ -1,5 +1,7 @@
 // mocapbox: the capture box. On the board: libcamera, libgpiod, the steady clock. On the host:
-// `--platform sim --scenario FILE --out DIR` runs a simulated rehearsal.
+// `--platform sim --scenario FILE --out DIR` runs a simulated rehearsal. Both start the web server
+// for phones (config web.*, box_web.h); `--first-boot-password` only turns the SD card's clear
+// password file into the password file (the unit runs it as root before the box).
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +12,7 @@
 
 #include "mocap/firmware/box.h"
 #include "mocap/firmware/box_models.h"
+#include "mocap/firmware/box_web.h"
 #include "mocap/firmware/config.h"
 #include "mocap/firmware/joints_sources.h"
 #include "mocap/firmware/recovery.h"
@@ -35,6 +38,11 @@ int fail(const std::string& message) {
   return 1;
 }
 
+void log_line(const std::string& line) {
+  std::printf("%s\n", line.c_str());
+  std::fflush(stdout);
+}
+
 int run_board(const mocap::firmware::BoxConfig& config) {
   using namespace mocap;
   // Which builds the box runs with: on a Pi 5, Debian's libcamera (no PiSP pipeline) finds no
@@ -43,6 +51,10 @@ int run_board(const mocap::firmware::BoxConfig& config) {
               platform::gpiod_library_version().c_str());
   for (const auto& r : firmware::recover_takes(config.output_dir))
     std::printf("%s\n", firmware::describe(r).c_str());
+  // Before the models load: a phone sees the box starting. Whatever stops the server, the box
+  // records.
+  firmware::BoxControl control;
+  const auto web = firmware::BoxWeb::start(config, control, log_line);
   platform::GpiodOptions go;
   go.chip = config.gpio.chip;
   go.record_line = static_cast<unsigned>(config.gpio.record_line);
@@ -94,6 +106,7 @@ int run_board(const mocap::firmware::BoxConfig& config) {
     };
   devices.gpio = gpio->get();
   devices.clock = &clock;
+  devices.control = &control;
   devices.joints = joints.get();
   devices.setup_error = setup_error;
   if (models) {
@@ -117,6 +130,7 @@ int main(int argc, char** argv) {
   std::string scenario_path;
   std::string out_dir;
   bool report_memory = false;
+  bool first_boot_password = false;
   app.add_option("--config", config_path, "Config file (JSON)")
       ->default_str(mocap::firmware::kDefaultConfigPath);
   app.add_option("--platform", platform_name, "board (camera, GPIO) or sim (host simulation)")
@@ -126,6 +140,9 @@ int main(int argc, char** argv) {
   app.add_flag(
       "--report-memory", report_memory,
       "Print resident memory at 1 (simulated) minute, every 10 minutes after, and at the end");
+  app.add_flag("--first-boot-password", first_boot_password,
+               "Only hash web.first_boot_password_file into web.password_file if it is there "
+               "(then remove it), and exit: the unit runs this as root before the box");
   CLI11_PARSE(app, argc, argv);
 
   mocap::firmware::BoxConfig config;
@@ -143,6 +160,10 @@ int main(int argc, char** argv) {
                  mocap::firmware::kDefaultConfigPath);
   }
   if (!out_dir.empty()) config.output_dir = out_dir;
+  if (first_boot_password) {  // never fails the unit's start: the box records without a password
+    mocap::firmware::settle_first_boot_password(config.web, log_line);
+    return 0;
+  }
   install_signal_handlers();
 
   if (platform_name == "sim") {

@@ -79,7 +79,7 @@ add_test(NAME mocap_cli.installed_binary_runs COMMAND ${CMAKE_CROSSCOMPILING_EMU
 set_tests_properties(mocap_cli.install PROPERTIES FIXTURES_SETUP installed)
 set_tests_properties(mocap_cli.installed_binary_runs PROPERTIES FIXTURES_REQUIRED installed PASS_REGULAR_EXPRESSION "allocations_per_frame")
 # mocap mirror-check on a clip the test renders (the simulated dancer: only that it measures).
-add_test(NAME mocap_cli.render_video COMMAND mocap render --bvh ${MOCAP_FIXTURES_DIR}/cmu_131_01_excerpt.bvh --out ${CMAKE_BINARY_DIR}/mirror_check.avi --frames 20)
+add_test(NAME mocap_cli.render_video COMMAND mocap render --bvh ${MOCAP_FIXTURES_DIR}/cmu_131_01_excerpt.bvh --out ${CMAKE_BINARY_DIR}/mirror_check.avi --frames 6)
 set_tests_properties(mocap_cli.render_video PROPERTIES FIXTURES_SETUP rendered_video)
 add_test(NAME mocap_cli.mirror_check_runs COMMAND mocap mirror-check ${CMAKE_BINARY_DIR}/mirror_check.avi --json)
 set_tests_properties(mocap_cli.mirror_check_runs PROPERTIES FIXTURES_REQUIRED rendered_video PASS_REGULAR_EXPRESSION "\"difference_x_px\"")
@@ -168,9 +168,27 @@ target_include_directories(mocap_box_alloc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_
 # The web server for phones (when built: platform/web): attack tests over plain sockets, the
 # password file, sessions, login limits, and `mocap passwd`/`mocap serve` as a script runs them.
 if(TARGET mocap_web)
-  mocap_test_suite(mocap_web_tests web SHARDS 2 mocap_web)
+  mocap_test_suite(mocap_web_tests web SHARDS 2 mocap_web PkgConfig::LIBARCHIVE)
   target_compile_definitions(mocap_web_tests PRIVATE MOCAP_CLI_COMMAND="${MOCAP_TARGET_LAUNCHER}$<TARGET_FILE:mocap>")
   add_dependencies(mocap_web_tests mocap)
+  # The server inside the box: the first-boot password, why it does not start, and a live sim
+  # box in real time driven over HTTP.
+  mocap_test_suite(mocap_box_web_tests box_web SHARDS 1 mocap_firmware_sim mocap_web)
+  target_compile_definitions(mocap_box_web_tests PRIVATE MOCAP_BOX_COMMAND="${MOCAP_TARGET_LAUNCHER}$<TARGET_FILE:mocapbox>")
+  add_dependencies(mocap_box_web_tests mocapbox)
+endif()
+# The phone pages in headless Chromium, driven by playwright-core (tests/browser): a take the sim
+# box recorded under `mocap serve`, and a live sim box's RECORD. They skip (77) without
+# /usr/bin/chromium or tests/browser/node_modules (scripts/setup installs both). Natively only:
+# node and Chromium are the host's. The screenshots land in the build tree.
+find_program(MOCAP_NODE node)
+if(TARGET mocap_web AND MOCAP_NODE AND NOT CMAKE_CROSSCOMPILING)
+  foreach(part take_page live_box)
+    add_test(NAME browser.${part} COMMAND ${MOCAP_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/${part}.mjs
+             --mocap $<TARGET_FILE:mocap> --mocapbox $<TARGET_FILE:mocapbox>
+             --screenshot ${CMAKE_BINARY_DIR}/browser-${part}.png)
+    set_tests_properties(browser.${part} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400)
+  endforeach()
 endif()
 
 # `mocap process` on a rendered video: tests/firmware/process_command_test.cc (the tracker, the

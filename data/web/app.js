@@ -1,96 +1,71 @@
-// The phone pages: the login message, the list of takes, one take's facts and downloads. Data
-// from the JSON API (docs/BOX.md, "Takes from a phone"); no other server is contacted.
-'use strict';
+// What the phone pages share: the JSON API (docs/BOX.md, "Takes from a phone"), the CSRF token
+// that state-changing requests carry, and how times and sizes read. No other server is contacted.
 
-function text(tag, content, className) {
+export function el(tag, content, className) {
   const e = document.createElement(tag);
-  e.textContent = content;
+  if (content !== undefined) e.textContent = content;
   if (className) e.className = className;
   return e;
 }
 
-function seconds(s) {
+// 75.3 -> "1:15.3"
+export function clockTime(s) {
   const m = Math.floor(s / 60);
-  return m > 0 ? `${m} min ${Math.round(s - 60 * m)} s` : `${s.toFixed(1)} s`;
+  const rest = (s - 60 * m).toFixed(1).padStart(4, '0');
+  return `${m}:${rest}`;
 }
 
-function megabytes(bytes) { return `${(bytes / 1e6).toFixed(1)} MB`; }
+// A take's length: "12.4 s", "3 min 05 s".
+export function duration(s) {
+  if (s < 60) return `${s.toFixed(1)} s`;
+  const m = Math.floor(s / 60);
+  return `${m} min ${String(Math.round(s - 60 * m)).padStart(2, '0')} s`;
+}
 
-async function getJson(url) {
-  const r = await fetch(url, { credentials: 'same-origin' });
-  if (r.status === 401) { window.location.href = '/login.html'; throw new Error('log in'); }
+export function bytes(n) {
+  if (n >= 1e9) return `${(n / 1e9).toFixed(1)} GB`;
+  if (n >= 1e6) return `${(n / 1e6).toFixed(1)} MB`;
+  return `${Math.max(1, Math.round(n / 1e3))} kB`;
+}
+
+export function plural(n, word) { return `${n} ${word}${n === 1 ? '' : 's'}`; }
+
+export function startTime(iso) {
+  const d = new Date(iso);
+  return Number.isNaN(d.getTime()) ? iso : d.toLocaleString();
+}
+
+export async function getJson(url) {
+  const r = await fetch(url, { credentials: 'same-origin', cache: 'no-store' });
+  if (r.status === 401) {
+    window.location.href = '/login.html';
+    throw new Error('not logged in');
+  }
   if (!r.ok) throw new Error(`${url}: ${r.status}`);
   return r.json();
 }
 
-function summary(t) {
-  return [new Date(t.start_time).toLocaleString(), seconds(t.duration_s),
-          `${t.markers.length} marker${t.markers.length === 1 ? '' : 's'}`,
-          t.calibrated ? 'calibrated' : 'not calibrated', t.recovered ? 'recovered after a cut' : '',
-          megabytes(t.size_bytes)].filter(Boolean).join(' · ');
+// A POST that changes something: the token comes from /api/state, fresh each time (a session
+// has one token; asking again costs one small request and survives a re-login in another tab).
+export async function post(url) {
+  const { csrf_token: token } = await getJson('/api/state');
+  const r = await fetch(url, { method: 'POST', credentials: 'same-origin',
+                               headers: { 'X-CSRF-Token': token } });
+  if (r.status === 401) window.location.href = '/login.html';
+  const body = await r.json().catch(() => ({}));
+  if (!r.ok) throw new Error(body.error || `${url}: ${r.status}`);
+  return body;
 }
 
-async function logoutButton() {
-  const button = document.getElementById('logout');
-  if (!button) return;
-  button.addEventListener('click', async () => {
-    const state = await getJson('/api/state');
-    await fetch('/logout', { method: 'POST', credentials: 'same-origin',
-                             headers: { 'X-CSRF-Token': state.csrf_token } });
+// The take's review video: "ready", "preparing" (being made after the take closed) or "none".
+export function videoStatus(take) {
+  if (take.video) return take.video;
+  return take.files.includes('review.mp4') ? 'ready' : 'none';
+}
+
+export function logoutButton() {
+  document.getElementById('logout').addEventListener('click', async () => {
+    await post('/logout').catch(() => {});
     window.location.href = '/login.html';
   });
 }
-
-async function takesPage() {
-  const list = document.getElementById('takes');
-  const takes = await getJson('/api/takes');
-  if (takes.length === 0) document.getElementById('state').textContent = 'No takes yet.';
-  for (const t of takes) {
-    const a = document.createElement('a');
-    a.href = `/take.html#${encodeURIComponent(t.name)}`;
-    a.append(text('strong', t.name), text('span', summary(t), 'detail'));
-    const li = document.createElement('li');
-    li.append(a);
-    list.append(li);
-  }
-}
-
-async function takePage() {
-  const name = decodeURIComponent(window.location.hash.slice(1));
-  const t = (await getJson('/api/takes')).find((x) => x.name === name);
-  document.getElementById('name').textContent = t ? t.name : 'No such take';
-  if (!t) return;
-  const facts = document.getElementById('facts');
-  for (const [k, v] of [['started', new Date(t.start_time).toLocaleString()],
-                        ['length', seconds(t.duration_s)], ['frames', String(t.frames)],
-                        ['calibrated', t.calibrated ? 'yes' : 'no'],
-                        ['recovered', t.recovered ? 'yes, after a power cut' : 'no'],
-                        ['size', megabytes(t.size_bytes)]])
-    facts.append(text('dt', k), text('dd', v));
-  const markers = document.getElementById('markers');
-  if (t.markers.length === 0) markers.append(text('li', 'none'));
-  for (const m of t.markers) markers.append(text('li', `${seconds(m.t)} (frame ${m.frame})`));
-  const files = document.getElementById('files');
-  for (const f of t.files) {
-    const a = text('a', f);
-    a.href = `/takes/${encodeURIComponent(t.name)}/${encodeURIComponent(f)}`;
-    const li = document.createElement('li');
-    li.append(a);
-    files.append(li);
-  }
-}
-
-function loginPage() {
-  const messages = { '#wrong': 'Wrong password.', '#wait': 'Too many tries: wait a little.' };
-  const m = messages[window.location.hash];
-  if (m) {
-    const p = document.getElementById('message');
-    p.textContent = m;
-    p.hidden = false;
-  }
-}
-
-const page = document.body.dataset.page;
-if (page === 'login') loginPage();
-if (page === 'takes') { logoutButton(); takesPage(); }
-if (page === 'take') { logoutButton(); takePage(); }

@@ -1,6 +1,7 @@
 // The box's frame loop (see box.h).
 #include "mocap/firmware/box.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdarg>
@@ -47,6 +48,8 @@ Box::Box(const BoxConfig& config, BoxDevices devices, BoxHooks hooks)
   wo.video_slots = config.take.review_video ? 6 + delay : 0;
   writer_ = std::make_unique<TakeWriter>(wo);
   recorder_ = std::make_unique<TakeRecorder>(config, devices_.unary_costs, delay, *writer_);
+  if (config.take.review_video && config.take.browser_video)
+    review_videos_ = std::make_unique<ReviewVideoWorker>(ReviewVideoWorker::Options{});
   if (!hooks_.log)
     hooks_.log = [](const char* line) {
       std::fputs(line, stdout);
@@ -87,23 +90,34 @@ int Box::run() {
   log("state starting (mocapbox %s, camera %s, gpio %s, joints from %s)", MOCAP_VERSION,
       devices_.camera ? devices_.camera->name().c_str() : "none", devices_.gpio->name().c_str(),
       devices_.joints ? devices_.joints->name() : "none");
+  // Closed takes still without review.mp4: recovered after a power cut, or cut by a shutdown.
+  if (review_videos_) review_videos_->scan(config_.output_dir);
   update_leds(devices_.clock->now_ns());
   const bool set_up = devices_.setup_error.empty() && devices_.joints;
   if (!set_up) {
     machine_.setup_failed();
     log("setup error: %s",
         devices_.setup_error.empty() ? "no joints source" : devices_.setup_error.c_str());
+    set_fault_reason("setup error",
+                     devices_.setup_error.empty() ? "no joints source" : devices_.setup_error);
   } else if (!devices_.camera) {
     machine_.camera_lost();
     log("camera error: %s", devices_.camera_error.c_str());
+    set_fault_reason("camera error", devices_.camera_error);
   } else if (auto s = devices_.camera->start(); !s) {
     machine_.camera_lost();
     log("camera error: %s", s.error().c_str());
+    set_fault_reason("camera error", s.error());
   } else {
     machine_.camera_started();
   }
   set_state_logged();
   last_frame_ns_ = devices_.clock->now_ns();
+  publish_status(last_frame_ns_);
+  // Taps from a page while the box was loading (it showed starting) start nothing later.
+  if (devices_.control)
+    for (int b = 0; b < platform::kButtonCount; ++b)
+      devices_.control->take_presses(static_cast<platform::Button>(b));
 
   for (;;) {
     std::int64_t now = devices_.clock->now_ns();
@@ -152,6 +166,7 @@ int Box::run() {
       if (stalled_) leds_.warning_until_ns = now + kWarningNs;
     } else if (devices_.camera && machine_.fault() != FaultCause::camera) {
       log("camera lost: %s", devices_.camera->error().c_str());
+      set_fault_reason("camera lost", devices_.camera->error());
       perform(machine_.camera_lost(), now, "camera_loss");
       next_camera_retry_ns_ = now + platform::to_ns(config_.camera.retry_interval_s);
     } else if (devices_.camera && config_.camera.retry_interval_s > 0 &&
@@ -171,20 +186,25 @@ int Box::run() {
     }
     if (recording_ && writer_->disk_failed()) {
       log("disk error: %s", writer_->disk_error().c_str());
+      set_fault_reason("disk error", writer_->disk_error());
       perform(machine_.disk_error(), now, "disk_full");
     }
     if (writer_->takes_closed() > takes_closed_seen_) {
       takes_closed_seen_ = writer_->takes_closed();
       const std::string error = writer_->last_close_error();
-      if (error.empty())
+      if (error.empty()) {
         log("take closed: %s", last_take_dir_.c_str());
-      else
+        if (review_videos_) review_videos_->enqueue(last_take_dir_);
+      } else {
         log("take closed with an error: %s", error.c_str());
+      }
       machine_.take_closed();
     }
     if (hooks_.on_tick) hooks_.on_tick(now);
+    log_review_videos();
     set_state_logged();
     update_leds(now);
+    publish_status(now);
   }
 
   // Shutting down: the take (if any) was stopped; wait for the writer to close it.
@@ -192,21 +212,45 @@ int Box::run() {
   if (writer_->takes_closed() > takes_closed_seen_) {
     takes_closed_seen_ = writer_->takes_closed();
     log("take closed: %s", last_take_dir_.c_str());
+    if (review_videos_) review_videos_->enqueue(last_take_dir_);
+  }
+  if (review_videos_) {
+    // Simulation: the videos are made before run() returns, for whoever looks next. A signal or
+    // a shutdown does not wait: the next start makes what is left.
+    if (hooks_.done && !g_stop_requested.load())
+      review_videos_->finish();
+    else
+      review_videos_->cancel();
+    log_review_videos();
   }
   if (devices_.camera && set_up) devices_.camera->stop();
   set_state_logged();
   update_leds(devices_.clock->now_ns());
+  publish_status(devices_.clock->now_ns());
   stats_.writer_overruns = writer_->stats().ring_overruns;
   stats_.dropped = last_dropped_;
-  log("stopped: %lld frames, %lld dropped, %lld takes, frame %.0f us mean, %.0f us worst",
+  stats_.frame_us_p99 = frame_time_p99_us();
+  log("stopped: %lld frames, %lld dropped, %lld takes, frame %.0f us mean, %.0f us p99, %.0f us "
+      "worst",
       static_cast<long long>(stats_.frames), static_cast<long long>(stats_.dropped),
-      static_cast<long long>(stats_.takes), stats_.frame_us_mean, stats_.frame_us_max);
+      static_cast<long long>(stats_.takes), stats_.frame_us_mean, stats_.frame_us_p99,
+      stats_.frame_us_max);
   const bool stopped_by_signal = g_stop_requested.exchange(false);
   if (!config_.shutdown_command.empty() && !stopped_by_signal && !hooks_.done) {
     log("running shutdown command: %s", config_.shutdown_command.c_str());
     if (std::system(config_.shutdown_command.c_str()) != 0) log("shutdown command failed");
   }
   return 0;
+}
+
+double Box::frame_time_p99_us() const {
+  // The bin the 99th percentile frame falls in, read at its upper edge (never below the truth).
+  const std::int64_t rank = stats_.frames - stats_.frames / 100;
+  std::int64_t seen = 0;
+  for (std::size_t bin = 0; bin < kFrameTimeBins; ++bin)
+    if ((seen += frame_time_bins_[bin]) >= rank && rank > 0)
+      return std::min(100.0 * static_cast<double>(bin + 1), stats_.frame_us_max);
+  return stats_.frame_us_max;
 }
 
 void Box::retry_camera(std::int64_t now) {
@@ -263,6 +307,42 @@ void Box::read_buttons(std::int64_t now) {
   for (int b = 0; b < platform::kButtonCount; ++b)
     if (auto c = debouncers_[static_cast<std::size_t>(b)].update(now))
       handle(static_cast<platform::Button>(b), *c);
+  if (devices_.control) read_web_presses(now);
+}
+
+void Box::read_web_presses(std::int64_t now) {
+  // A tap at the loop's time, through the state machine as the button's press would go. One
+  // RECORD per loop: a double tap on a phone must not start and stop a take within a frame.
+  if (const int taps = devices_.control->take_presses(platform::Button::record); taps > 0) {
+    if (taps == 1)
+      log("web: record pressed");
+    else
+      log("web: record pressed (%d taps at once: one counts)", taps);
+    perform(machine_.record_pressed(now), now, "web_record");
+    // Released at once, unless the button itself is held: its hold-to-shutdown goes on.
+    if (!debouncers_[static_cast<std::size_t>(platform::Button::record)].pressed())
+      perform(machine_.record_released(now), now, "web_record");
+  }
+  for (int taps = devices_.control->take_presses(platform::Button::mark); taps > 0; --taps) {
+    log("web: mark pressed");
+    perform(machine_.mark_pressed(now), now, "mark");
+  }
+}
+
+void Box::set_fault_reason(const char* what, const std::string& detail) {
+  std::snprintf(status_.fault_reason.data(), status_.fault_reason.size(), "%s: %s", what,
+                detail.c_str());
+}
+
+void Box::publish_status(std::int64_t now) {
+  if (!devices_.control) return;
+  status_.state = machine_.state();
+  status_.fault = machine_.fault();
+  status_.recording = recording_;
+  status_.recording_s = recording_ ? platform::seconds(now - take_start_ns_) : 0;
+  status_.marks = recording_ ? marks_ : 0;
+  ++status_.published;
+  devices_.control->publish(status_);
 }
 
 void Box::perform(Action a, std::int64_t t_ns, const char* reason) {
@@ -313,6 +393,8 @@ void Box::start_take(std::int64_t t_ns) {
   marks_not_kept_ = 0;
   leds_.calibrating = config_.calibration.enabled;
   ++stats_.takes;
+  std::snprintf(status_.take.data(), status_.take.size(), "%s",
+                std::filesystem::path(last_take_dir_).filename().c_str());
   log("take started: %s", last_take_dir_.c_str());
 }
 
@@ -370,6 +452,8 @@ void Box::process(const platform::FrameView& frame) {
   frame_us_sum_ += us;
   stats_.frame_us_mean = frame_us_sum_ / static_cast<double>(stats_.frames);
   if (us > stats_.frame_us_max) stats_.frame_us_max = us;
+  ++frame_time_bins_[std::min(kFrameTimeBins - 1,
+                              static_cast<std::size_t>(std::max(0.0, us) / 100))];
   if (hooks_.after_frame) hooks_.after_frame(stats_.frames);
 }
 
@@ -390,6 +474,11 @@ void Box::take_frame(const platform::FrameView& frame) {
   }
   pending_mark_count_ = kept;
   recorder_->add_frame(frame, t, marked);
+}
+
+void Box::log_review_videos() {
+  if (!review_videos_) return;
+  for (const auto& line : review_videos_->take_messages()) log("%s", line.c_str());
 }
 
 void Box::update_leds(std::int64_t now) {

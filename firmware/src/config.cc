@@ -7,6 +7,8 @@
 #include <sstream>
 #include <thread>
 
+#include <arpa/inet.h>
+
 namespace mocap::firmware {
 namespace {
 
@@ -149,6 +151,26 @@ void read_keypoints(const json& j, KeypointsConfig& k, std::string* error) {
   r.refuse_unknown();
 }
 
+void read_web(const json& j, WebConfig& w, std::string* error) {
+  Reader r(j, "web.", error);
+  r.boolean("enabled", w.enabled);
+  r.string("bind", w.bind);
+  if (error->empty()) {
+    unsigned char address[16];
+    if (::inet_pton(AF_INET, w.bind.c_str(), address) != 1 &&
+        ::inet_pton(AF_INET6, w.bind.c_str(), address) != 1)
+      r.fail("bind", "must be an IPv4 or IPv6 address, e.g. 0.0.0.0 (got \"" + w.bind + "\")");
+  }
+  r.number("port", w.port, 0, 65535);
+  r.string("password_file", w.password_file);
+  if (error->empty() && w.password_file.empty()) r.fail("password_file", "must not be empty");
+  r.string("first_boot_password_file", w.first_boot_password_file);
+  if (error->empty() && !w.first_boot_password_file.empty() &&
+      w.first_boot_password_file == w.password_file)
+    r.fail("first_boot_password_file", "must not be the password file");
+  r.refuse_unknown();
+}
+
 }  // namespace
 
 std::string_view tracker_name(TrackerKind kind) {
@@ -210,10 +232,12 @@ Result<BoxConfig> parse_config(const std::string& text, const std::string& sourc
   if (const json* o = r.object("take")) {
     Reader tr(*o, "take.", &error);
     tr.boolean("review_video", c.take.review_video);
+    tr.boolean("browser_video", c.take.browser_video);
     tr.number("flush_interval_s", c.take.flush_interval_s, 0.05, 1.0);
     tr.number("max_seconds", c.take.max_seconds, 1, 24 * 3600);
     tr.refuse_unknown();
   }
+  if (const json* o = r.object("web")) read_web(*o, c.web, &error);
   r.refuse_unknown();
   if (!error.empty()) return Error{source + ": " + error};
   return c;
@@ -276,8 +300,15 @@ json config_to_json(const BoxConfig& c) {
       {"calibration", {{"enabled", c.calibration.enabled}, {"seconds", c.calibration.seconds}}},
       {"take",
        {{"review_video", c.take.review_video},
+        {"browser_video", c.take.browser_video},
         {"flush_interval_s", c.take.flush_interval_s},
         {"max_seconds", c.take.max_seconds}}},
+      {"web",
+       {{"enabled", c.web.enabled},
+        {"bind", c.web.bind},
+        {"port", c.web.port},
+        {"password_file", c.web.password_file},
+        {"first_boot_password_file", c.web.first_boot_password_file}}},
   };
 }
 

@@ -46,9 +46,9 @@ Result<double> time_of(const json& item, const std::string& where) {
 Result<Scenario> parse_scenario(const std::string& text, const std::string& path) {
   const json j = json::parse(text, nullptr, false);
   if (j.is_discarded() || !j.is_object()) return Error{path + ": expected a JSON object"};
-  if (const auto k =
-          unknown_key(j, {"bvh", "map", "duration", "events", "faults", "truth_noise_px", "seed",
-                          "pixel_format", "joints", "calibration_pose", "camera_connected_at"});
+  if (const auto k = unknown_key(
+          j, {"bvh", "map", "duration", "events", "faults", "truth_noise_px", "seed",
+              "pixel_format", "joints", "calibration_pose", "camera_connected_at", "realtime"});
       !k.empty())
     return Error{path + ": unknown key \"" + k + "\""};
   const auto dir = std::filesystem::path(path).parent_path();
@@ -92,6 +92,10 @@ Result<Scenario> parse_scenario(const std::string& text, const std::string& path
     if (!j["camera_connected_at"].is_number() || !(j["camera_connected_at"].get<double>() >= 0))
       return Error{path + ": camera_connected_at: must be a number of seconds >= 0"};
     s.camera_connected_at = j["camera_connected_at"].get<double>();
+  }
+  if (j.contains("realtime")) {
+    if (!j["realtime"].is_boolean()) return Error{path + ": realtime: must be true or false"};
+    s.realtime = j["realtime"].get<bool>();
   }
   if (j.contains("seed")) {
     if (!j["seed"].is_number_unsigned()) return Error{path + ": seed: must be a whole number >= 0"};

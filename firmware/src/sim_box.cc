@@ -4,9 +4,11 @@
 #include <csignal>
 #include <cstdio>
 #include <fstream>
+#include <mutex>
 #include <sstream>
 
 #include "mocap/firmware/box_models.h"
+#include "mocap/firmware/box_web.h"
 #include "mocap/firmware/joints_sources.h"
 #include "mocap/firmware/recovery.h"
 #include "mocap/firmware/skin_joints_source.h"
@@ -73,6 +75,21 @@ int run_sim_box(BoxConfig config, const SimRunOptions& options) {
   if (!options.out_dir.empty()) config.output_dir = options.out_dir;
 
   for (const auto& r : recover_takes(config.output_dir)) std::printf("%s\n", describe(r).c_str());
+
+  // The web server, as on the board; its lines go where the box's go.
+  BoxControl own_control;
+  BoxControl& control = options.control ? *options.control : own_control;
+  std::mutex web_log_mutex;
+  const LogLine web_log = [&options, &web_log_mutex](const std::string& line) {
+    const std::lock_guard lock(web_log_mutex);
+    if (options.hooks.log) {
+      options.hooks.log((line + "\n").c_str());
+    } else {
+      std::printf("%s\n", line.c_str());
+      std::fflush(stdout);
+    }
+  };
+  const std::unique_ptr<BoxWeb> web = BoxWeb::start(config, control, web_log);
 
   platform::DancerMotionOptions dancer_options;
   dancer_options.fps = config.camera.fps;
@@ -170,7 +187,8 @@ int run_sim_box(BoxConfig config, const SimRunOptions& options) {
   }
 
   BoxHooks hooks = options.hooks;
-  hooks.lockstep = true;
+  // In real time the writer runs on its own, as on the board.
+  hooks.lockstep = !scenario->realtime;
   const std::int64_t end_ns = platform::to_ns(scenario->duration);
   hooks.done = [end_ns](std::int64_t now) { return now >= end_ns; };
   Box* box_ptr = nullptr;
@@ -218,6 +236,7 @@ int run_sim_box(BoxConfig config, const SimRunOptions& options) {
   }
   devices.gpio = &gpio;
   devices.clock = &clock;
+  devices.control = &control;
   devices.setup_error = setup_error;
   if (!setup_error.empty())  // nothing paces the loop but simulated time
     hooks.wait_without_camera = [&clock](std::int64_t ns) {
@@ -234,6 +253,7 @@ int run_sim_box(BoxConfig config, const SimRunOptions& options) {
   Box box(config, devices, hooks);
   box_ptr = &box;
   if (options.before_run) options.before_run(box);
+  if (scenario->realtime) clock.pace_with_steady_clock();
   const int status = box.run();
   if (report_memory) {
     const MemoryUse m = memory_use();

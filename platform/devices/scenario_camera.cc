@@ -142,6 +142,14 @@ FrameWait ScenarioCamera::next_frame(FrameView& out, std::int64_t timeout_ns) {
       ++stats_.dropped;
       continue;
     }
+    // Played in real time, a loop that fell behind finds the frames it did not take in time
+    // overwritten, as a real camera's queue of buffers would (the renderer skips them too).
+    if (clock_.paced() && t < clock_.wall_ns() - kQueuedFrames * frame_time_ns(1)) {
+      ++next_sequence_;
+      ++stats_.dropped;
+      camera_->skip_to(next_sequence_);
+      continue;
+    }
     const int slot = next_slot_;
     if (busy_[static_cast<std::size_t>(slot)]) {  // a caller bug: every slot is held
       lost_ = true;

@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <thread>
 
 namespace mocap::platform {
 
@@ -17,7 +18,19 @@ std::int64_t SimClock::now_ns() const {
 }
 
 void SimClock::advance_to(std::int64_t t_ns) {
+  if (paced_ && t_ns > now_)
+    std::this_thread::sleep_until(std::chrono::steady_clock::time_point(
+        std::chrono::nanoseconds(t_ns + steady_minus_sim_ns_)));
   if (t_ns > now_) std::atomic_ref<std::int64_t>(now_).store(t_ns, std::memory_order_release);
+}
+
+std::int64_t SimClock::wall_ns() const {
+  return paced_ ? SteadyClock().now_ns() - steady_minus_sim_ns_ : now_ns();
+}
+
+void SimClock::pace_with_steady_clock() {
+  steady_minus_sim_ns_ = SteadyClock().now_ns() - now_;
+  paced_ = true;
 }
 
 }  // namespace mocap::platform

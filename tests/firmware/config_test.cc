@@ -49,6 +49,26 @@ TEST(Config, TheTrackerAndThePoseNetworksKeys) {
   EXPECT_LE(keypoint_threads(k), 4);
 }
 
+TEST(Config, TheWebServerKeys) {
+  auto d = parse_config("{}", "test.conf");
+  ASSERT_TRUE(d.ok()) << d.error();
+  EXPECT_TRUE(d->web.enabled);
+  EXPECT_EQ(d->web.bind, "0.0.0.0");
+  EXPECT_EQ(d->web.port, 80);
+  EXPECT_EQ(d->web.password_file, "/var/lib/mocapbox/web-password");
+  EXPECT_EQ(d->web.first_boot_password_file, "/boot/firmware/mocapbox-password.txt");
+  auto c = parse_config(R"({"web": {"enabled": false, "bind": "::1", "port": 0,
+                            "password_file": "/etc/pw", "first_boot_password_file": ""}})",
+                        "test.conf");
+  ASSERT_TRUE(c.ok()) << c.error();
+  EXPECT_FALSE(c->web.enabled);
+  EXPECT_EQ(c->web.bind, "::1");
+  EXPECT_EQ(c->web.port, 0);
+  EXPECT_EQ(c->web.password_file, "/etc/pw");
+  EXPECT_EQ(c->web.first_boot_password_file, "");
+  EXPECT_EQ(config_to_json(*c)["web"]["port"], 0);
+}
+
 TEST(Config, TheShippedDefaultConfigParsesAndRoundTrips) {
   auto c = load_config(std::string(MOCAP_FIRMWARE_DIR) + "/mocapbox.conf");
   ASSERT_TRUE(c.ok()) << c.error();
@@ -92,6 +112,17 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{R"({"keypoints": {"interval": 0}})", "keypoints.interval: must be between 1 and 4"},
         BadCase{R"({"keypoints": {"threads": -1}})", "keypoints.threads: must be between"},
         BadCase{R"({"keypoints": {"modle": "lite"}})", "unknown key \"keypoints.modle\""},
+        BadCase{R"({"web": {"enabled": "yes"}})", "web.enabled: must be true or false"},
+        BadCase{R"({"web": {"bind": "box.local"}})",
+                "web.bind: must be an IPv4 or IPv6 address, e.g. 0.0.0.0 (got \"box.local\")"},
+        BadCase{R"({"web": {"bind": 80}})", "web.bind: must be a string"},
+        BadCase{R"({"web": {"port": 70000}})", "web.port: must be between 0 and 65535"},
+        BadCase{R"({"web": {"port": 80.5}})", "web.port: must be a whole number"},
+        BadCase{R"({"web": {"password_file": ""}})", "web.password_file: must not be empty"},
+        BadCase{R"({"web": {"password_file": "/p", "first_boot_password_file": "/p"}})",
+                "web.first_boot_password_file: must not be the password file"},
+        BadCase{R"({"web": {"https": true}})", "unknown key \"web.https\""},
+        BadCase{R"({"web": true})", "web: must be an object"},
         BadCase{R"([1, 2])", "expected a JSON object"},
         BadCase{R"({"camera": )", "not valid JSON"}),
     // Named by position: the default names print the pointers' bytes, which change from one

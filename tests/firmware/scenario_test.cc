@@ -37,6 +37,10 @@ TEST(Scenario, ACameraLossCanEndAndTheDancerCanSkipTheCalibrationPose) {
   EXPECT_EQ(s->faults[0].seconds, 2.5);
   EXPECT_FALSE(s->calibration_pose);
   EXPECT_EQ(s->camera_connected_at, 1.5);
+  EXPECT_FALSE(s->realtime);  // as fast as the host can, unless asked
+  auto live = parse_scenario(R"({"bvh": "clip.bvh", "duration": 10, "realtime": true})", "s.json");
+  ASSERT_TRUE(live.ok()) << live.error();
+  EXPECT_TRUE(live->realtime);
 }
 
 TEST(Scenario, ErrorsNameTheEntry) {
@@ -57,6 +61,7 @@ TEST(Scenario, ErrorsNameTheEntry) {
        "faults[0].seconds"},
       {R"({"bvh": "a", "duration": 1, "calibration_pose": "yes"})", "calibration_pose:"},
       {R"({"bvh": "a", "duration": 1, "camera_connected_at": -1})", "camera_connected_at:"},
+      {R"({"bvh": "a", "duration": 1, "realtime": 1})", "realtime: must be true or false"},
   };
   for (const auto& [text, message] : cases) {
     auto s = parse_scenario(text, "s.json");

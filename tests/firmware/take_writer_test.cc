@@ -337,10 +337,10 @@ TEST(TakeWriter, AFolderItCannotCreateIsADiskErrorNotACrash) {
 }
 
 // A w x h BGR frame of one colour.
-struct Frame {
+struct SolidFrame {
   cv::Mat image;
   platform::FrameView view;
-  Frame(int w, int h) : image(h, w, CV_8UC3, cv::Scalar(40, 80, 120)) {
+  SolidFrame(int w, int h) : image(h, w, CV_8UC3, cv::Scalar(40, 80, 120)) {
     view.format = platform::PixelFormat::bgr24;
     view.width = w;
     view.height = h;
@@ -366,7 +366,7 @@ TEST(TakeWriter, TheReviewVideoHasTheCommittedFramesAndCountsTheOthersDropped) {
   o.video_slots = 4;
   TakeWriter w(o);
   ASSERT_TRUE(w.open(take_start(take, /*review_video=*/true)));
-  Frame frame(64, 48);
+  SolidFrame frame(64, 48);
   for (std::int64_t k = 0; k < 3; ++k) ASSERT_TRUE(w.stage_video(frame.view, k, 0, false));
   EXPECT_TRUE(w.commit_video(0, joints2(0), true));
   EXPECT_TRUE(w.commit_video(2, joints2(2), true));  // frame 1 is passed over
@@ -389,7 +389,7 @@ TEST(TakeWriter, StagingMoreFramesThanSlotsOrAFrameOfTheWrongSizeIsADroppedFrame
   o.video_slots = 2;
   TakeWriter w(o);
   ASSERT_TRUE(w.open(take_start(take, true)));
-  Frame frame(64, 48), wrong(32, 48);
+  SolidFrame frame(64, 48), wrong(32, 48);
   EXPECT_FALSE(w.stage_video(wrong.view, 0, 0, false));
   EXPECT_TRUE(w.stage_video(frame.view, 1, 0, false));
   EXPECT_TRUE(w.stage_video(frame.view, 2, 0, false));

@@ -2,7 +2,8 @@
 # Installs a mocapbox .deb into a clean root of its Debian release, as apt would on a board, and
 # checks it there: apt found every dependency in that release, the maintainer scripts made the
 # service's user and enabled its unit, the files landed where the unit and the tools expect them,
-# and `mocap --help` and `mocapbox --help` run from the installed root.
+# the unit may bind port 80, the first-boot password file becomes the password file, and `mocap
+# --help` and `mocapbox --help` run from the installed root.
 #
 #   install_check.sh DEB RELEASE ARCH       RELEASE: bookworm or trixie; ARCH: amd64 or arm64
 #
@@ -54,6 +55,26 @@ groups=$(in_root id -nG mocapbox 2>/dev/null)
 in_groups() { [[ " ${groups} " == *" video "* && " ${groups} " == *" gpio "* ]]; }
 check "mocapbox is in the video and gpio groups (${groups})" in_groups
 check "the takes folder's home /var/lib/mocapbox" test -d "${root}/var/lib/mocapbox"
+check "/var/lib/mocapbox (takes, web password) is owned by mocapbox" \
+  test "$(in_root stat -c %U /var/lib/mocapbox)" = mocapbox
+unit_file=$(ls "${root}"/usr/lib/systemd/system/mocapbox.service "${root}"/lib/systemd/system/mocapbox.service 2>/dev/null | head -n 1)
+check "the unit may bind port 80 (AmbientCapabilities=CAP_NET_BIND_SERVICE)" \
+  grep -qx 'AmbientCapabilities=CAP_NET_BIND_SERVICE' "${unit_file}"
+check "the unit turns a first-boot password file into the password file, as root, never failing" \
+  grep -qx 'ExecStartPre=-+/usr/bin/mocapbox --config /etc/mocapbox/mocapbox.conf --first-boot-password' "${unit_file}"
+check "the phone pages are in /usr/share/mocapbox/web" test -s "${root}/usr/share/mocapbox/web/index.html"
+check "the default config has the web server's keys" grep -q '"first_boot_password_file"' "${root}/etc/mocapbox/mocapbox.conf"
+# The first boot without a screen, as the unit's ExecStartPre runs it (root): the clear file on the
+# boot partition becomes the mocapbox user's password file, and is gone.
+mkdir -p "${root}/boot/firmware"
+echo "installed box" >"${root}/boot/firmware/mocapbox-password.txt"
+in_root mocapbox --config /etc/mocapbox/mocapbox.conf --first-boot-password >"${work}/first-boot.log" 2>&1
+first_boot_ok() {
+  test ! -e "${root}/boot/firmware/mocapbox-password.txt" &&
+    test "$(in_root stat -c '%U %a' /var/lib/mocapbox/web-password)" = "mocapbox 600" &&
+    grep -q '^\$argon2id\$' "${root}/var/lib/mocapbox/web-password"
+}
+check "the first-boot password file is hashed into /var/lib/mocapbox/web-password (mocapbox, 0600) and removed ($(cat "${work}/first-boot.log"))" first_boot_ok
 check "mocap --help runs in the installed root" sh -c "chroot '${root}' mocap --help >/dev/null"
 check "mocapbox --help runs in the installed root" sh -c "chroot '${root}' mocapbox --help >/dev/null"
 

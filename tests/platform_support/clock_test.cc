@@ -17,6 +17,26 @@ TEST(SimClock, MovesOnlyWhenAdvancedAndNeverBack) {
   EXPECT_EQ(clock.now_ns(), 5 * kNsPerMs);
 }
 
+TEST(SimClock, PacedItWaitsForTheSteadyClockNeverRunningAhead) {
+  SimClock clock;
+  clock.advance_to(kNsPerSecond);  // unpaced: at once
+  SteadyClock steady;
+  clock.pace_with_steady_clock();
+  const std::int64_t t0 = steady.now_ns();
+  clock.advance_to(kNsPerSecond + 150 * kNsPerMs);
+  const std::int64_t waited = steady.now_ns() - t0;
+  EXPECT_EQ(clock.now_ns(), kNsPerSecond + 150 * kNsPerMs);
+  EXPECT_GE(waited, 150 * kNsPerMs);
+  EXPECT_LT(waited, 2 * kNsPerSecond);  // from the pacing's start, not from simulated time 0
+  // Behind the wall clock (a slow caller), it does not wait.
+  const std::int64_t t1 = steady.now_ns();
+  const std::int64_t behind = clock.now_ns();
+  while (steady.now_ns() - t1 < 50 * kNsPerMs) {
+  }
+  clock.advance_to(behind + 10 * kNsPerMs);
+  EXPECT_LT(steady.now_ns() - t1, 50 * kNsPerMs + 10 * kNsPerMs);
+}
+
 TEST(SteadyClock, NeverGoesBack) {
   SteadyClock clock;
   std::int64_t last = clock.now_ns();

@@ -46,6 +46,11 @@ TEST_F(WebServerTest, ADownloadedBvhIsByteIdenticalToTheTakes) {
 }
 
 TEST_F(WebServerTest, EightPhonesDownloadingAtOnceEachGetTheWholeTake) {
+  // Phones have an address each; here all eight and the login share 127.0.0.1, and a connection
+  // just closed may still count against the per-address limit for a moment.
+  WebLimits limits;
+  limits.per_ip_connections = 16;
+  start(limits);
   const Session s = logged_in();
   const std::string target = std::string("/takes/") + kOldest + "/take.bvh";
   std::vector<std::string> bodies(8);
@@ -78,6 +83,7 @@ TEST_F(WebServerTest, TheStateSaysThisIsNotABox) {
   ASSERT_EQ(r.status, 200);
   const auto j = nlohmann::json::parse(r.body);
   EXPECT_EQ(j["box"], false);
+  EXPECT_EQ(j["state"], "folder");
   EXPECT_EQ(j["takes"], 3);
   EXPECT_EQ(j["csrf_token"], s.csrf);
 }

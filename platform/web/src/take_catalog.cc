@@ -90,13 +90,19 @@ nlohmann::json summary(const std::string& name, int take_fd, const nlohmann::jso
     calibrated = field(*it, "calibrated", false);
   std::uint64_t size = 0;
   nlohmann::json files = nlohmann::json::array();
+  bool avi = false, mp4 = false;
   for (const auto* kind = take_file_kinds_begin(); kind != take_file_kinds_end(); ++kind) {
     struct stat st {};
     if (::fstatat(take_fd, kind->name, &st, AT_SYMLINK_NOFOLLOW) != 0 || !S_ISREG(st.st_mode))
       continue;
     size += static_cast<std::uint64_t>(st.st_size);
     files.push_back(kind->name);
+    avi |= std::strcmp(kind->name, "review.avi") == 0;
+    mp4 |= std::strcmp(kind->name, "review.mp4") == 0;
   }
+  // review.mp4 appears whole (renamed into place once written: firmware/review_video.h).
+  const char* video = mp4 ? "ready" : avi ? "preparing" : "none";
+  const auto rate = doc.find("frame_rate");
   return {{"name", name},
           {"start_time", field(doc, "start_time", std::string())},
           {"duration_s", field(doc, "duration_s", 0.0)},
@@ -105,7 +111,9 @@ nlohmann::json summary(const std::string& name, int take_fd, const nlohmann::jso
           {"calibrated", calibrated},
           {"recovered", field(doc, "recovered", false)},
           {"size_bytes", size},
-          {"files", files}};
+          {"files", files},
+          {"video", video},
+          {"frame_rate", rate != doc.end() && rate->is_number() ? *rate : nlohmann::json()}};
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 #include "mocap/web/web_routes.h"
 
 #include <fstream>
+#include <memory>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -10,6 +11,8 @@
 #include "mocap/web/form_body.h"
 #include "mocap/web/password_file.h"
 #include "mocap/web/request_guard.h"
+#include "mocap/web/take_archive.h"
+#include "mocap/web/takes_space.h"
 #include "mocap/web/web_assets.h"
 
 namespace mocap::web {
@@ -43,6 +46,24 @@ Reply redirect(const std::string& location) {
   return r;
 }
 
+// The whole take as one zip, pulled by the server piece by piece; the archive (its files open)
+// lives until the server frees the reply: the end, or the client hanging up.
+Reply take_zip(const TakeCatalog& catalog, const std::string& name,
+               const std::function<void(const std::string&)>& log) {
+  auto zip = TakeArchive::open(catalog, name);
+  if (!zip) return error_reply(404, zip.error());
+  Reply r;
+  r.content_type = "application/zip";
+  r.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + name + ".zip\"");
+  r.stream = [zip = std::shared_ptr<TakeArchive>(std::move(*zip)), log](
+                 char* out, std::size_t max) -> Result<std::size_t> {
+    auto n = zip->read(out, max);
+    if (!n && log) log("zip cut off: " + n.error());
+    return n;
+  };
+  return r;
+}
+
 }  // namespace
 
 Routes::Routes(TakeCatalog catalog, RoutesOptions options)
@@ -60,13 +81,18 @@ Reply Routes::handle(const Request& request) {
   // Before anything else, so that nothing about the takes is told to a stranger.
   const auto csrf = sessions_.find(request.cookie, options_.now_ms());
   if (web_asset(path)) return asset(request, csrf.has_value());
+  const bool is_press = path == "/api/record" || path == "/api/mark";
   const bool known = path == "/logout" || path == "/api/takes" || path == "/api/state" ||
-                     path.starts_with("/takes/");
+                     is_press || path.starts_with("/takes/");
   if (!known) return error_reply(404, "not found");
   if (!csrf) return error_reply(401, "log in first: POST /login");
   if (path == "/logout") {
     if (request.method != "POST") return error_reply(405, "POST /logout");
     return logout(request, *csrf);
+  }
+  if (is_press) {
+    if (request.method != "POST") return error_reply(405, "POST " + path);
+    return press(request, *csrf);
   }
   if (!is_read(request.method)) return error_reply(405, "GET only");
   if (path == "/api/takes") return json_reply(200, catalog_.list());
@@ -110,7 +136,8 @@ Reply Routes::login(const Request& request) {
   return r;
 }
 
-Reply Routes::logout(const Request& request, const std::string& csrf) {
+std::optional<Reply> Routes::refuse_cross_site(const Request& request,
+                                               const std::string& csrf) const {
   if (!same_origin(request.host, request.origin, request.referer))
     return error_reply(403, "cross-site request refused");
   const std::string token = !request.csrf_header.empty()
@@ -118,17 +145,42 @@ Reply Routes::logout(const Request& request, const std::string& csrf) {
                                 : form_field(request.body, "csrf_token").value_or("");
   if (!equal_constant_time(token, csrf))
     return error_reply(403, "the CSRF token is missing or wrong");
+  return std::nullopt;
+}
+
+Reply Routes::logout(const Request& request, const std::string& csrf) {
+  if (auto refused = refuse_cross_site(request, csrf)) return std::move(*refused);
   sessions_.end(request.cookie);
   Reply r = json_reply(200, {{"logged_out", true}});
   r.headers.emplace_back("Set-Cookie", session_cookie("", 0));
   return r;
 }
 
+Reply Routes::press(const Request& request, const std::string& csrf) {
+  if (!options_.press || !options_.box_state)
+    return error_reply(404, "not a box: mocap serve serves a folder of takes");
+  if (auto refused = refuse_cross_site(request, csrf)) return std::move(*refused);
+  options_.press(request.path == "/api/record" ? BoxButton::record : BoxButton::mark);
+  // The state before the loop has seen the tap (it does within a frame or two): pages poll.
+  return json_reply(200, {{"state", options_.box_state().value("state", "")}});
+}
+
 Reply Routes::state(const std::string& csrf) {
-  return json_reply(200, {{"box", false},
-                          {"state", "not a box: mocap serve, a folder of takes"},
-                          {"takes", catalog_.list().size()},
-                          {"csrf_token", csrf}});
+  const nlohmann::json takes = catalog_.list();
+  if (!options_.box_state)
+    return json_reply(
+        200, {{"box", false}, {"state", "folder"}, {"takes", takes.size()}, {"csrf_token", csrf}});
+  nlohmann::json j = options_.box_state();
+  j["box"] = true;
+  const auto free = free_bytes(catalog_.dir());
+  if (!free && options_.log) options_.log(free.error());
+  const TakesSpace space = takes_space(free ? *free : 0, takes);
+  j["free_bytes"] = space.free_bytes;
+  j["takes_left"] = space.takes_left ? nlohmann::json(*space.takes_left) : nlohmann::json();
+  j["seconds_left"] = space.seconds_left ? nlohmann::json(*space.seconds_left) : nlohmann::json();
+  j["takes"] = takes.size();
+  j["csrf_token"] = csrf;
+  return json_reply(200, j);
 }
 
 Reply Routes::asset(const Request& request, bool logged_in) const {
@@ -153,6 +205,8 @@ Reply Routes::take_file(const Request& request) {
   const std::string rest = request.path.substr(std::string("/takes/").size());
   const auto slash = rest.find('/');
   if (slash == std::string::npos) return error_reply(404, "no such take file");
+  if (rest.substr(slash + 1) == kTakeArchiveFile)
+    return take_zip(catalog_, rest.substr(0, slash), options_.log);
   auto file = catalog_.open_file(rest.substr(0, slash), rest.substr(slash + 1));
   if (!file) return error_reply(404, file.error());
   Reply r;

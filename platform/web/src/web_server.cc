@@ -11,9 +11,11 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <thread>
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
+#include <sys/resource.h>
 
 #include "listen_socket.h"
 #include "mocap/web/password_file.h"
@@ -25,6 +27,11 @@ namespace mocap::web {
 struct PendingRequest {
   std::string body;
 };
+
+// What a streamed reply's body comes from (Reply::stream), owned by its MHD response.
+using StreamBody = std::function<Result<std::size_t>(char*, std::size_t)>;
+// The most a streamed body is asked for at a time (MHD asks for less when its buffer is fuller).
+constexpr std::size_t kStreamBlockBytes = 32 * 1024;
 
 struct WebServerCallbacks {
   static std::string header(MHD_Connection* c, const char* name,
@@ -53,6 +60,14 @@ struct WebServerCallbacks {
       response = MHD_create_response_from_fd_at_offset64(reply.length, fd,
                                                          static_cast<int64_t>(reply.offset));
       if (!response) ::close(fd);
+    } else if (reply.stream) {
+      // Chunked: the length is known only at the end. MHD frees the body when the response
+      // goes, also when the client hangs up midway.
+      auto* body = new StreamBody(std::move(reply.stream));
+      response = MHD_create_response_from_callback(MHD_SIZE_UNKNOWN, kStreamBlockBytes,
+                                                   &WebServerCallbacks::pull, body,
+                                                   &WebServerCallbacks::free_stream);
+      if (!response) delete body;
     } else {
       response = MHD_create_response_from_buffer(reply.body.size(), reply.body.data(),
                                                  MHD_RESPMEM_MUST_COPY);
@@ -72,6 +87,15 @@ struct WebServerCallbacks {
     MHD_destroy_response(response);
     return queued;
   }
+
+  static ssize_t pull(void* cls, std::uint64_t /*pos*/, char* out, std::size_t max) {
+    auto n = (*static_cast<StreamBody*>(cls))(out, max);
+    if (!n) return MHD_CONTENT_READER_END_WITH_ERROR;
+    if (*n == 0) return MHD_CONTENT_READER_END_OF_STREAM;
+    return static_cast<ssize_t>(*n);
+  }
+
+  static void free_stream(void* cls) { delete static_cast<StreamBody*>(cls); }
 
   static MHD_Result refuse(MHD_Connection* c, int status, const char* message) {
     Reply r;
@@ -173,19 +197,25 @@ Result<std::unique_ptr<WebServer>> WebServer::start(WebServerOptions options) {
   server->routes_ = std::make_unique<Routes>(
       std::move(*catalog),
       RoutesOptions{options.password_file, options.assets_dir, options.session_lifetime_ms,
-                    options.login, options.now_ms, options.log});
+                    options.login, options.now_ms, options.log, options.box_state, options.press});
   const WebLimits& l = options.limits;
   // The logger first: libmicrohttpd reports errors in the options after it through it.
-  server->daemon_ = MHD_start_daemon(
-      MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_EPOLL | MHD_USE_ERROR_LOG, 0, nullptr, nullptr,
-      &WebServerCallbacks::on_request, server.get(), MHD_OPTION_EXTERNAL_LOGGER,
-      &WebServerCallbacks::on_log, server.get(), MHD_OPTION_LISTEN_SOCKET, socket->fd,
-      MHD_OPTION_THREAD_POOL_SIZE, l.threads, MHD_OPTION_CONNECTION_LIMIT, l.max_connections,
-      MHD_OPTION_PER_IP_CONNECTION_LIMIT, l.per_ip_connections, MHD_OPTION_CONNECTION_TIMEOUT,
-      l.timeout_s, MHD_OPTION_CONNECTION_MEMORY_LIMIT, l.connection_memory_bytes,
-      MHD_OPTION_UNESCAPE_CALLBACK, &WebServerCallbacks::keep_escaped, nullptr,
-      MHD_OPTION_STRICT_FOR_CLIENT, 1, MHD_OPTION_NOTIFY_COMPLETED,
-      &WebServerCallbacks::on_completed, nullptr, MHD_OPTION_END);
+  // Started from a thread of its own at the asked nice value: the pool's threads, created by
+  // MHD_start_daemon, inherit it (a Linux thread's nice value is its own, copied to the threads
+  // it creates), and the caller's priority stays as it was.
+  std::thread([&] {
+    if (options.nice != 0) ::setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), options.nice);
+    server->daemon_ = MHD_start_daemon(
+        MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_EPOLL | MHD_USE_ERROR_LOG, 0, nullptr, nullptr,
+        &WebServerCallbacks::on_request, server.get(), MHD_OPTION_EXTERNAL_LOGGER,
+        &WebServerCallbacks::on_log, server.get(), MHD_OPTION_LISTEN_SOCKET, socket->fd,
+        MHD_OPTION_THREAD_POOL_SIZE, l.threads, MHD_OPTION_CONNECTION_LIMIT, l.max_connections,
+        MHD_OPTION_PER_IP_CONNECTION_LIMIT, l.per_ip_connections, MHD_OPTION_CONNECTION_TIMEOUT,
+        l.timeout_s, MHD_OPTION_CONNECTION_MEMORY_LIMIT, l.connection_memory_bytes,
+        MHD_OPTION_UNESCAPE_CALLBACK, &WebServerCallbacks::keep_escaped, nullptr,
+        MHD_OPTION_STRICT_FOR_CLIENT, 1, MHD_OPTION_NOTIFY_COMPLETED,
+        &WebServerCallbacks::on_completed, nullptr, MHD_OPTION_END);
+  }).join();
   if (!server->daemon_) {
     ::close(socket->fd);
     return Error{"the web server on port " + std::to_string(socket->port) + " did not start"};

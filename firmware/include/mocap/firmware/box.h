@@ -11,9 +11,11 @@
 #include <string>
 #include <vector>
 
+#include "mocap/firmware/box_control.h"
 #include "mocap/firmware/config.h"
 #include "mocap/firmware/joints_source.h"
 #include "mocap/firmware/led_patterns.h"
+#include "mocap/firmware/review_video.h"
 #include "mocap/firmware/state_machine.h"
 #include "mocap/firmware/take_naming.h"
 #include "mocap/firmware/take_recorder.h"
@@ -40,6 +42,9 @@ struct BoxDevices {
   std::string setup_error;
   std::vector<const UnaryCost*> unary_costs;  // the decoder's pose priors (not owned)
   std::string prior_path;                     // where the learned prior came from (take.json)
+  // The web server's side (not owned): its RECORD and MARK taps are read with the buttons, and
+  // the box's state is published to it every loop. nullptr: no web server.
+  BoxControl* control = nullptr;
 };
 
 struct BoxHooks {
@@ -64,6 +69,7 @@ struct BoxStats {
   std::int64_t takes = 0;
   double frame_us_mean = 0;  // processing time per frame (joints source, decoder, writer)
   double frame_us_max = 0;
+  double frame_us_p99 = 0;  // to the histogram's 100 us, up to its last bin (kFrameTimeBins)
   std::int64_t writer_overruns = 0;
 };
 
@@ -90,10 +96,15 @@ class Box {
   void process(const platform::FrameView& frame);
   void take_frame(const platform::FrameView& frame);
   void note_calibration();
+  double frame_time_p99_us() const;
   void retry_camera(std::int64_t now);
   void find_camera(std::int64_t now);
   void read_buttons(std::int64_t now);
+  void read_web_presses(std::int64_t now);
+  void set_fault_reason(const char* what, const std::string& detail);
+  void publish_status(std::int64_t now);
   void update_leds(std::int64_t now);
+  void log_review_videos();
 
   BoxConfig config_;
   BoxDevices devices_;
@@ -102,6 +113,8 @@ class Box {
   BoxState logged_state_ = BoxState::starting;
   std::unique_ptr<TakeWriter> writer_;
   std::unique_ptr<TakeRecorder> recorder_;
+  // review.mp4 for phones, made after each take closes (take.browser_video); null when off.
+  std::unique_ptr<ReviewVideoWorker> review_videos_;
   std::array<platform::Debouncer, platform::kButtonCount> debouncers_;
   std::array<platform::ButtonEdge, 64> edges_{};
   TrackedFrame tracked_{};
@@ -128,7 +141,11 @@ class Box {
   std::int64_t next_camera_retry_ns_ = 0;  // after a camera loss, or none at start-up
   BoxStats stats_{};
   double frame_us_sum_ = 0;
+  // Frames by processing time, 100 us a bin (the last: that and slower), for the p99.
+  static constexpr std::size_t kFrameTimeBins = 1000;
+  std::array<std::int64_t, kFrameTimeBins> frame_time_bins_{};
   std::string last_take_dir_;
+  BoxStatus status_{};  // what publish_status() hands to devices_.control
 };
 
 }  // namespace mocap::firmware

@@ -80,6 +80,21 @@ struct TakeConfig {
   bool review_video = true;       // MJPG .avi with the stick figure drawn
   double flush_interval_s = 0.5;  // data reach the disk at least this often
   double max_seconds = 4 * 3600;  // a take longer than this is stopped (disk and memory bounds)
+  // review.mp4 (H.264) for phones' browsers, made from review.avi after the take closes, on an
+  // idle-priority thread (review_video.h); needs review_video.
+  bool browser_video = true;
+};
+
+// The web server for phones (docs/BOX.md, Takes from a phone): the takes and the box's state
+// behind a password, RECORD and MARK from the page.
+struct WebConfig {
+  bool enabled = true;
+  std::string bind = "0.0.0.0";  // an IPv4 or IPv6 address of the box (0.0.0.0: every one)
+  int port = 80;                 // 0: any free port (the log says which)
+  std::string password_file = "/var/lib/mocapbox/web-password";  // `mocap passwd` writes it
+  // A one-line clear password put on the SD card's boot partition (first boot without a screen):
+  // hashed into password_file, then removed. "" = none.
+  std::string first_boot_password_file = "/boot/firmware/mocapbox-password.txt";
 };
 
 struct BoxConfig {
@@ -101,6 +116,7 @@ struct BoxConfig {
   DecoderOptions decoder;
   CalibrationConfig calibration;
   TakeConfig take;
+  WebConfig web;
 };
 
 // Parses a config file's text; `source` names it in errors. Missing keys keep their defaults.

@@ -13,7 +13,10 @@
 //    "calibration_pose": true|false (optional, default true: the dancer takes the calibration
 //    pose at every RECORD press; false: dances straight on),
 //    "camera_connected_at": s (optional, default 0: there at start-up; later, the box starts
-//    without a camera, as one that boots before its camera is ready)}
+//    without a camera, as one that boots before its camera is ready),
+//    "realtime": true|false (optional, default false: as fast as the host can; true: at the
+//    wall clock's pace, frames at the camera's rate, the writer on its own as on the board, so
+//    that a browser or a load test acts on a live box)}
 // Paths are relative to the scenario file.
 #pragma once
 
@@ -54,6 +57,7 @@ struct Scenario {
   bool truth_joints = false;  // "joints": "truth": the camera's true joints instead of the tracker
   bool calibration_pose = true;    // the dancer takes the calibration pose at each RECORD press
   double camera_connected_at = 0;  // seconds; > 0: no camera at start-up until then
+  bool realtime = false;           // simulated time follows the wall clock
 };
 
 // Parses the scenario text; `path` names it in errors and anchors relative paths. Reads the map

@@ -28,11 +28,21 @@ class SteadyClock final : public Clock {
 class SimClock final : public Clock {
  public:
   std::int64_t now_ns() const override;
-  // Moves time forward to `t_ns`; earlier times are ignored (time never goes back).
+  // Moves time forward to `t_ns`; earlier times are ignored (time never goes back). Paced: first
+  // sleeps until the steady clock has moved as far since pace_with_steady_clock() (never ahead
+  // of the wall clock; behind it when the caller is slower than real time).
   void advance_to(std::int64_t t_ns);
+  // From now on simulated time follows the steady clock (a scenario played in real time).
+  void pace_with_steady_clock();
+  bool paced() const { return paced_; }
+  // Paced: the simulated time the wall clock has reached (ahead of now_ns() when the caller is
+  // behind real time). Unpaced: now_ns().
+  std::int64_t wall_ns() const;
 
  private:
   std::int64_t now_ = 0;
+  bool paced_ = false;
+  std::int64_t steady_minus_sim_ns_ = 0;  // paced: the steady time of simulated time 0
 };
 
 inline double seconds(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }

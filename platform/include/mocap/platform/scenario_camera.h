@@ -104,6 +104,8 @@ class ScenarioCamera final : public Camera {
   void resume_at_clock();  // the next frame is the first at or after the clock's time
 
   static constexpr int kSlots = 3;
+  // Frames a real camera keeps queued for a late loop (the box's 6 buffers, one being filled).
+  static constexpr std::int64_t kQueuedFrames = 5;
   SimClock& clock_;
   const DancerMotion& dancer_;
   ScenarioCameraOptions options_;

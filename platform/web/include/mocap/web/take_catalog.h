@@ -45,7 +45,10 @@ class TakeCatalog {
   ~TakeCatalog();
 
   // The closed takes, newest first, each {name, start_time, duration_s, frames, markers
-  // [{frame, t}], calibrated, recovered, size_bytes, files [names]}.
+  // [{frame, t}], calibrated, recovered, size_bytes, files [names], video, frame_rate}. video:
+  // "ready" (review.mp4 is there), "preparing" (review.avi without review.mp4: the box or mocap
+  // serve makes it after the take closes), "none" (no review video); frame_rate: take.json's
+  // (null if it has none).
   nlohmann::json list() const;
   // `file` of the closed take `name`. Errors (one message, naming nothing): not a take name, not
   // a served file, no such take or file, a symlink, not closed.

@@ -1,6 +1,6 @@
-// The pages and their script and styles, files of the assets folder (data/web in the source
-// tree, share/mocapbox/web installed), each at a fixed URL: nothing else of that folder is
-// served. Only the login page and what it needs are served without a session. Pure.
+// The pages, their scripts and styles and three.js, files of the assets folder (data/web in the
+// source tree, share/mocapbox/web installed), each at a fixed URL: nothing else of that folder
+// is served. Only the login page and what it needs are served without a session. Pure.
 #pragma once
 
 #include <string_view>
@@ -9,7 +9,7 @@ namespace mocap::web {
 
 struct WebAsset {
   const char* url;   // "/"
-  const char* file;  // "index.html"
+  const char* file;  // "index.html", "vendor/three/three.module.js"
   const char* content_type;
   bool needs_session;  // without one: 303 to the login page
 };

@@ -15,6 +15,7 @@
 
 #include "mocap/core/result.h"
 #include "mocap/web/login_limiter.h"
+#include "mocap/web/web_routes.h"
 
 struct MHD_Daemon;
 
@@ -36,10 +37,16 @@ struct WebServerOptions {
   std::string bind = "0.0.0.0";  // an IPv4 or IPv6 address of this machine
   int port = 8080;               // 0: any free port (port() says which)
   WebLimits limits;
+  // The server's threads run at this nice value (Linux: per thread), so that a box's frame loop
+  // comes first when phones download while it records (docs/BOX.md, Under load).
+  int nice = 0;
   std::int64_t session_lifetime_ms = 12 * 3600 * 1000LL;
   LoginLimits login;
   std::function<std::int64_t()> now_ms;         // steady clock in ms; default: the real one
   std::function<void(const std::string&)> log;  // refused logins, server errors; default: none
+  // The box's state and its buttons (RoutesOptions); unset: a folder of takes (mocap serve).
+  std::function<nlohmann::json()> box_state;
+  std::function<void(BoxButton)> press;
 };
 
 class Routes;
