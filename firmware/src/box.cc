@@ -192,9 +192,10 @@ int Box::run() {
     if (writer_->takes_closed() > takes_closed_seen_) {
       takes_closed_seen_ = writer_->takes_closed();
       const std::string error = writer_->last_close_error();
+      const std::string dir = next_closed_take_dir();
       if (error.empty()) {
-        log("take closed: %s", last_take_dir_.c_str());
-        if (review_videos_) review_videos_->enqueue(last_take_dir_);
+        log("take closed: %s", dir.c_str());
+        if (review_videos_) review_videos_->enqueue(dir);
       } else {
         log("take closed with an error: %s", error.c_str());
       }
@@ -211,8 +212,9 @@ int Box::run() {
   writer_->wait_idle();
   if (writer_->takes_closed() > takes_closed_seen_) {
     takes_closed_seen_ = writer_->takes_closed();
-    log("take closed: %s", last_take_dir_.c_str());
-    if (review_videos_) review_videos_->enqueue(last_take_dir_);
+    const std::string dir = next_closed_take_dir();
+    log("take closed: %s", dir.c_str());
+    if (review_videos_) review_videos_->enqueue(dir);
   }
   if (review_videos_) {
     // Simulation: the videos are made before run() returns, for whoever looks next. A signal or
@@ -400,6 +402,7 @@ void Box::start_take(std::int64_t t_ns) {
 
 void Box::stop_take(const char* reason) {
   if (!recording_) return;
+  closing_take_dirs_.push_back(last_take_dir_);  // the writer closes takes in order
   // Marks pressed after the last frame belong to no frame of this take.
   pending_mark_count_ = 0;
   const std::int64_t dropped =
@@ -474,6 +477,15 @@ void Box::take_frame(const platform::FrameView& frame) {
   }
   pending_mark_count_ = kept;
   recorder_->add_frame(frame, t, marked);
+}
+
+std::string Box::next_closed_take_dir() {
+  // The take that closed is the oldest one closing, not necessarily the last one started: a
+  // RECORD press right after a stop starts the next take while the writer closes this one.
+  if (closing_take_dirs_.empty()) return last_take_dir_;
+  std::string dir = std::move(closing_take_dirs_.front());
+  closing_take_dirs_.pop_front();
+  return dir;
 }
 
 void Box::log_review_videos() {

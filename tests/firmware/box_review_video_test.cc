@@ -67,6 +67,26 @@ TEST(BoxReviewVideo, ATakeHasItsReviewMp4WhenTheSimulatedRunReturns) {
   EXPECT_NE(r.log.find("review video ready: " + t[0].string()), std::string::npos) << r.log;
 }
 
+TEST(BoxReviewVideo, BackToBackTakesEachGetTheirOwnVideo) {
+  if (test::kUnderEmulation) GTEST_SKIP() << test::kTooSlowUnderEmulation;
+  const auto dir = scratch_dir();
+  BoxConfig config;
+  config.take.review_video = true;
+  json events = one_take(0.5, 1.5);
+  // The next take 0.2 s after the stop. In lockstep the writer has closed the first by then, so
+  // this checks the pairing of closes and folders, not the race on the board where it has not.
+  click(events, 1.7, "record");
+  click(events, 2.7, "record");
+  const SimRun r = run_in_process(dir, scenario(3.5, events), config);
+  ASSERT_EQ(r.status, 0) << r.log;
+  const auto t = takes(dir);
+  ASSERT_EQ(t.size(), 2u) << r.log;
+  for (const auto& take : t) {
+    EXPECT_TRUE(fs::exists(take / kBrowserVideo)) << take;
+    EXPECT_NE(r.log.find("take closed: " + take.string() + "\n"), std::string::npos) << r.log;
+  }
+}
+
 TEST(BoxReviewVideo, BrowserVideoOffMakesNone) {
   const auto dir = scratch_dir();
   BoxConfig config;

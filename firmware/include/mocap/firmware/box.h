@@ -6,6 +6,7 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <string>
@@ -104,6 +105,7 @@ class Box {
   void set_fault_reason(const char* what, const std::string& detail);
   void publish_status(std::int64_t now);
   void update_leds(std::int64_t now);
+  std::string next_closed_take_dir();
   void log_review_videos();
 
   BoxConfig config_;
@@ -145,7 +147,8 @@ class Box {
   static constexpr std::size_t kFrameTimeBins = 1000;
   std::array<std::int64_t, kFrameTimeBins> frame_time_bins_{};
   std::string last_take_dir_;
-  BoxStatus status_{};  // what publish_status() hands to devices_.control
+  std::deque<std::string> closing_take_dirs_;  // stopped, not yet closed by the writer
+  BoxStatus status_{};                         // what publish_status() hands to devices_.control
 };
 
 }  // namespace mocap::firmware
