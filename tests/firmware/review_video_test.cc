@@ -82,9 +82,12 @@ TEST(BrowserVideo, AMjpgAviBecomesAnH264Mp4WithItsFramesSizeAndRate) {
   EXPECT_EQ(back.frames, 40);
   EXPECT_EQ(back.size, cv::Size(320, 240));
   EXPECT_NEAR(back.fps, 25, 0.01);
+  // H.264: OpenCV 4.6 (Debian 12) reports the track's tag, avc1; 4.10 (Debian 13) the codec, h264.
   cv::VideoCapture in((take / kBrowserVideo).string(), cv::CAP_FFMPEG);
-  EXPECT_EQ(static_cast<int>(in.get(cv::CAP_PROP_FOURCC)),
-            cv::VideoWriter::fourcc('a', 'v', 'c', '1'));
+  const int fourcc = static_cast<int>(in.get(cv::CAP_PROP_FOURCC));
+  EXPECT_TRUE(fourcc == cv::VideoWriter::fourcc('a', 'v', 'c', '1') ||
+              fourcc == cv::VideoWriter::fourcc('h', '2', '6', '4'))
+      << fourcc;
   EXPECT_FALSE(fs::exists(take / kBrowserVideoTemp));
   // A browser reads the container's first bytes: an ISO MP4 ("ftyp" at offset 4).
   EXPECT_EQ(read_text(take / kBrowserVideo).substr(4, 4), "ftyp");
