@@ -171,6 +171,9 @@ if(TARGET mocap_web)
   mocap_test_suite(mocap_web_tests web SHARDS 2 mocap_web PkgConfig::LIBARCHIVE)
   target_compile_definitions(mocap_web_tests PRIVATE MOCAP_CLI_COMMAND="${MOCAP_TARGET_LAUNCHER}$<TARGET_FILE:mocap>")
   add_dependencies(mocap_web_tests mocap)
+  # gcc 12 at the sanitizer presets' -O1 reports libstdc++'s own <regex> internals (the page
+  # references test) as maybe-uninitialized; the warning stays an error everywhere else.
+  target_compile_options(mocap_web_tests PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
   # The server inside the box: the first-boot password, why it does not start, and a live sim
   # box in real time driven over HTTP.
   mocap_test_suite(mocap_box_web_tests box_web SHARDS 1 mocap_firmware_sim mocap_web)
